@@ -1,0 +1,30 @@
+# host_tests/: GoogleTest suites mirroring the source tree (host and aarch64 under
+# qemu-aarch64), plus the Cortex-M7 image tests under qemu-system-arm.
+if(TT_IS_MCU)
+  add_subdirectory(targets/cortex_m7)
+  return()
+endif()
+
+# GoogleTest from Debian's source package, built inside the project for every target.
+set(INSTALL_GTEST OFF CACHE BOOL "" FORCE)
+set(BUILD_GMOCK ON CACHE BOOL "" FORCE)
+add_subdirectory(/usr/src/googletest ${CMAKE_BINARY_DIR}/_deps/googletest EXCLUDE_FROM_ALL)
+include(GoogleTest)
+
+add_subdirectory(support)
+
+# tt_add_gtest(<name> SOURCES <files...> [LIBS <targets...>] [LABELS <labels...>])
+function(tt_add_gtest name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} tt_test_support GTest::gmock GTest::gtest_main)
+  tt_project_code(${name})
+  set(_labels unit ${ARG_LABELS})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS "${_labels}")
+endfunction()
+
+foreach(dir base solver drivers firmware board tools)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
