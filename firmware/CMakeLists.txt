@@ -1,7 +1,15 @@
 # firmware/: scheduler, tasks, guidance, low-level loops, supervisor, flight recorder.
 # Uses solver/ and the driver interfaces; no heap, no threads, no Linux headers.
-add_library(tt_firmware INTERFACE)
+# Sources: every src/**/*.cpp.
+file(GLOB_RECURSE TT_FIRMWARE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+if(TT_FIRMWARE_SOURCES)
+  add_library(tt_firmware STATIC ${TT_FIRMWARE_SOURCES})
+  target_include_directories(tt_firmware PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(tt_firmware PUBLIC tt::solver tt::drivers tt::base)
+else()
+  add_library(tt_firmware INTERFACE)
+  target_include_directories(tt_firmware INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(tt_firmware INTERFACE tt::solver tt::drivers tt::base)
+endif()
 add_library(tt::firmware ALIAS tt_firmware)
-target_include_directories(tt_firmware INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(tt_firmware INTERFACE tt::solver tt::drivers tt::base)
 tt_control_path(tt_firmware)

@@ -23,8 +23,21 @@ function(tt_add_gtest name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS "${_labels}")
 endfunction()
 
-foreach(dir base solver drivers firmware board tools)
+# Every host_tests/<area>/<part>/CMakeLists.txt (and host_tests/<area>/CMakeLists.txt).
+set(_areas base solver drivers firmware board)
+if(TT_IS_HOST)
+  list(APPEND _areas tools)  # host-only tooling
+endif()
+foreach(dir IN LISTS _areas)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
+  else()
+    file(GLOB _parts LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*)
+    foreach(p IN LISTS _parts)
+      if(IS_DIRECTORY ${p} AND EXISTS ${p}/CMakeLists.txt)
+        add_subdirectory(${p})
+      endif()
+    endforeach()
   endif()
 endforeach()
+
