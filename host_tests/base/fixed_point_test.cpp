@@ -91,7 +91,7 @@ void check_binary_ops() {
       ASSERT_EQ(fx::sub_sat(a, b).raw, sat_ref<F>(A - B));
       ASSERT_EQ(fx::mul_sat(a, b).raw, sat_ref<F>(round_div_ref(A * B, static_cast<i128>(1) << F::kFrac)));
       if (br != 0) {
-        ASSERT_EQ(fx::div_sat(a, b).raw, sat_ref<F>(round_div_ref(A << F::kFrac, B)));
+        ASSERT_EQ(fx::div_sat(a, b).raw, sat_ref<F>(round_div_ref(A * (static_cast<i128>(1) << F::kFrac), B)));
       }
       // Commutativity of the saturating ops is part of the contract.
       ASSERT_EQ(fx::mul_sat(a, b), fx::mul_sat(b, a));
