@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <random>
 #include <vector>
@@ -196,4 +197,24 @@ TEST(FixedPoint, OperationsAreConstexpr) {
   constexpr auto a = fx::mul_sat(fx::Q16_16::from_int(3), fx::Q16_16::from_double(0.5));
   static_assert(a.raw == 98304, "3 * 0.5 = 1.5");
   SUCCEED();
+}
+
+TEST(FixedPoint, FromFloatEqualsFromDoubleOfTheSameValue) {
+  std::mt19937 rng(99U);
+  std::uniform_int_distribution<std::uint32_t> bits;
+  int checked = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const std::uint32_t b = bits(rng);
+    float f = 0.0F;
+    static_assert(sizeof(f) == sizeof(b), "float is 32-bit");
+    std::memcpy(&f, &b, sizeof(f));  // every bit pattern: tiny, huge, inf, NaN
+    ASSERT_EQ(fx::Q16_16::from_float(f), fx::Q16_16::from_double(static_cast<double>(f))) << f;
+    ASSERT_EQ(fx::Q1_15::from_float(f), fx::Q1_15::from_double(static_cast<double>(f))) << f;
+    ASSERT_EQ(fx::Q1_31::from_float(f), fx::Q1_31::from_double(static_cast<double>(f))) << f;
+    ++checked;
+  }
+  for (float f : {0.5F / 65536.0F, -0.5F / 65536.0F, 32767.99998F, -32768.0F, 32768.0F, 1.5F / 65536.0F}) {
+    ASSERT_EQ(fx::Q16_16::from_float(f), fx::Q16_16::from_double(static_cast<double>(f))) << f;
+  }
+  EXPECT_EQ(checked, 200000);
 }

@@ -118,7 +118,29 @@ struct Fixed {
     }
     return Fixed{detail::saturate<Rep>(scaled < 0.0 ? -t : t)};
   }
-  static constexpr Fixed from_float(float v) noexcept { return from_double(static_cast<double>(v)); }
+  /// Same result as from_double(double(v)), computed in single precision only (no soft double
+  /// on a single-precision FPU): the scaling by 2^Frac is exact in float, and every float of
+  /// magnitude below 2^31 converts to int32 exactly after truncation.
+  static constexpr Fixed from_float(float v) noexcept {
+    if (!(v == v)) {  // NaN
+      return Fixed{0};
+    }
+    const float scaled = v * static_cast<float>(kOne);
+    constexpr float lo = static_cast<float>(std::numeric_limits<Rep>::min());  // exact: -2^k
+    if (scaled <= lo) {
+      return min();
+    }
+    if (scaled >= -lo) {  // >= 2^k, above max()
+      return max();
+    }
+    const float a = scaled < 0.0F ? -scaled : scaled;  // < 2^31
+    auto t = static_cast<std::int32_t>(a);               // truncation, exact integer part
+    if (a - static_cast<float>(t) >= 0.5F) {             // exact: a < 2^24 or a is an integer
+      ++t;
+    }
+    const std::int64_t r = scaled < 0.0F ? -static_cast<std::int64_t>(t) : static_cast<std::int64_t>(t);
+    return Fixed{detail::saturate<Rep>(r)};
+  }
   /// Integer value (saturated).
   static constexpr Fixed from_int(std::int32_t v) noexcept {
     return Fixed{detail::saturate<Rep>(static_cast<std::int64_t>(v) * kOne)};
