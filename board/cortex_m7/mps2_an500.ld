@@ -9,8 +9,9 @@ MEMORY
   RAM   (rwx) : ORIGIN = 0x20000000, LENGTH = 4M
 }
 
-/* Stack size of the single (main) stack; interrupt handlers run on it too. */
-TT_STACK_SIZE = 0x10000;   /* 64 KiB */
+/* Size of the single (main) stack, on which interrupt handlers run too: TT_STACK_SIZE comes from
+ * the link command (-Wl,--defsym=TT_STACK_SIZE=N, set by tt_mcu_image() from TT_M7_STACK_BYTES in
+ * board/cortex_m7/CMakeLists.txt), so the stack audit and the image share one number. */
 
 ENTRY(Reset_Handler)
 

@@ -6,6 +6,7 @@
 #include <cstdint>
 
 #include "semihosting.hpp"
+#include "stack_paint.hpp"
 
 extern "C" {
 extern std::uint32_t __data_start;
@@ -58,6 +59,7 @@ extern "C" [[noreturn]] void Reset_Handler() {
   // FPU: CPACR.CP10 = CP11 = full access.
   reg(0xE000ED88U) = reg(0xE000ED88U) | (0xFU << 20U);
   __asm__ volatile("dsb\n isb" ::: "memory");
+  tt::board::stack_paint();
 
   const std::uint32_t* src = &__data_load;
   for (std::uint32_t* dst = &__data_start; dst < &__data_end; ++dst, ++src) {  // bounded by the linker symbols

@@ -10,6 +10,7 @@ tt_mcu_image(m7_selftest)
 add_test(NAME m7.selftest COMMAND m7_selftest)
 set_tests_properties(m7.selftest PROPERTIES LABELS "target;m7" TIMEOUT 120
   FAIL_REGULAR_EXPRESSION "FAIL|FAULT")
+tt_mcu_audit(m7_selftest MEASURE)
 
 # 2. Negative link test: a translation unit that allocates must not link into an image.
 add_executable(m7_heap_violation EXCLUDE_FROM_ALL heap_violation.cpp)

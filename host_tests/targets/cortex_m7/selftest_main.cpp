@@ -6,6 +6,7 @@
 #include "board/cycle_clock.hpp"
 #include "fixed_point_digest.hpp"
 #include "semihosting.hpp"
+#include "stack_paint.hpp"
 #include "solver/status.hpp"
 
 namespace sh = tt::board::semihost;
@@ -42,6 +43,16 @@ extern "C" int tt_image_main() {
     ++failures;
   }
   if (tt::solver::to_string(tt::solver::Status::kMaxIter)[0] != 'm') {
+    ++failures;
+  }
+  const std::uint32_t used = tt::board::stack_high_water();
+  sh::write("stack high-water: ");
+  sh::write_uint(used);
+  sh::write(" of ");
+  sh::write_uint(tt::board::stack_size());
+  sh::write_line(" bytes");
+  if (used == 0U || used >= tt::board::stack_size()) {
+    sh::write_line("stack painting implausible FAIL");
     ++failures;
   }
   sh::write_line(failures == 0 ? "m7 selftest: PASS" : "m7 selftest: FAILED");

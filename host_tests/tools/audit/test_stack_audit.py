@@ -1,0 +1,77 @@
+"""Tests of tools/audit/stack_audit.py on synthetic .ci call graphs (no ELF needed: the
+disassembly step is given an empty listing through a fake objdump)."""
+import os
+import subprocess
+import sys
+import tempfile
+import textwrap
+import unittest
+
+TOOL = os.path.join(sys.argv[1], "stack_audit.py")
+
+
+def node(title, size, kind="static"):
+    return f'node: {{ title: "{title}" label: "{title}\\nfile.cpp:1:1\\n{size} bytes ({kind})" }}\n'
+
+
+def edge(a, b):
+    return f'edge: {{ sourcename: "{a}" targetname: "{b}" }}\n'
+
+
+class StackAudit(unittest.TestCase):
+    def run_tool(self, ci_text, extra=(), indirect=""):
+        with tempfile.TemporaryDirectory() as d:
+            with open(os.path.join(d, "a.cpp.ci"), "w") as f:
+                f.write('graph: { title: "a.cpp"\n' + ci_text + "}\n")
+            objdump = os.path.join(d, "objdump")
+            with open(objdump, "w") as f:
+                f.write("#!/bin/sh\necho\n")
+            os.chmod(objdump, 0o755)
+            ind = os.path.join(d, "ind.txt")
+            with open(ind, "w") as f:
+                f.write(indirect)
+            elf = os.path.join(d, "img.elf")
+            open(elf, "w").close()
+            r = subprocess.run([sys.executable, TOOL, "--elf", elf, "--ci-dir", d, "--objdump", objdump,
+                                "--indirect", ind, "--stack-size", "1000", "--entry", "main", *extra],
+                               capture_output=True, text=True)
+            return r.returncode, r.stdout + r.stderr
+
+    def test_deepest_path_is_summed(self):
+        rc, out = self.run_tool(node("main", 16) + node("f", 32) + node("g", 100) + node("h", 8)
+                                + edge("main", "f") + edge("main", "g") + edge("f", "h"))
+        self.assertEqual(rc, 0, out)
+        self.assertIn("| `main` | 116 |", out)
+
+    def test_recursion_fails(self):
+        rc, out = self.run_tool(node("main", 16) + node("f", 32) + edge("main", "f") + edge("f", "main"))
+        self.assertEqual(rc, 1)
+        self.assertIn("recursion", out)
+
+    def test_unbounded_dynamic_frame_fails(self):
+        rc, out = self.run_tool(node("main", 16) + node("f", 32, "dynamic") + edge("main", "f"))
+        self.assertEqual(rc, 1)
+        self.assertIn("dynamic (unbounded) frame in f", out)
+
+    def test_unresolved_indirect_call_fails_and_annotation_resolves_it(self):
+        ci = node("main", 16) + node("cb", 40) + edge("main", "__indirect_call")
+        rc, out = self.run_tool(ci)
+        self.assertEqual(rc, 1)
+        self.assertIn("unresolved indirect call in main", out)
+        rc, out = self.run_tool(ci, indirect="^main$ : cb\n")
+        self.assertEqual(rc, 0, out)
+        self.assertIn("| `main` | 56 |", out)
+
+    def test_bound_above_stack_size_fails(self):
+        rc, out = self.run_tool(node("main", 2000))
+        self.assertEqual(rc, 1)
+        self.assertIn("exceeds the configured stack", out)
+
+    def test_unknown_callee_fails(self):
+        rc, out = self.run_tool(node("main", 16) + edge("main", "nowhere"))
+        self.assertEqual(rc, 1)
+        self.assertIn("no frame information for nowhere", out)
+
+
+if __name__ == "__main__":
+    unittest.main(argv=[sys.argv[0]], verbosity=1)
