@@ -1,0 +1,3 @@
+tt_add_gtest(test_solver_model
+  SOURCES model_test.cpp integrator_test.cpp
+  LIBS tt::solver)
