@@ -5,7 +5,7 @@
 
 #include <cstdint>
 
-namespace tt::hal {
+namespace tt::drivers::hal {
 
 enum class AdcStatus : std::uint8_t {
   Ok = 0U,          ///< counts hold a fresh conversion
@@ -33,4 +33,4 @@ class Adc {
   Adc& operator=(const Adc&) = default;
 };
 
-}  // namespace tt::hal
+}  // namespace tt::drivers::hal

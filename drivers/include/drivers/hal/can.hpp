@@ -7,7 +7,7 @@
 #include <array>
 #include <cstdint>
 
-namespace tt::hal {
+namespace tt::drivers::hal {
 
 struct CanFrame {
   std::uint32_t id = 0U;       ///< 29-bit identifier when extended, else 11-bit
@@ -65,4 +65,4 @@ class CanBus {
   CanBus& operator=(const CanBus&) = default;
 };
 
-}  // namespace tt::hal
+}  // namespace tt::drivers::hal

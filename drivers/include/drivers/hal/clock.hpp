@@ -6,7 +6,7 @@
 
 #include <cstdint>
 
-namespace tt::hal {
+namespace tt::drivers::hal {
 
 class MonotonicClock {
  public:
@@ -41,4 +41,4 @@ class PeriodicTick {
   PeriodicTick& operator=(const PeriodicTick&) = default;
 };
 
-}  // namespace tt::hal
+}  // namespace tt::drivers::hal

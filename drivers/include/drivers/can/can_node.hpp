@@ -1,0 +1,69 @@
+// The steering CAN node: one bus, the ISOBUS steering valve (guidance link) and the two
+// proportional actuators (trailer drawbar, pedal). Polls a bounded number of frames per
+// cycle, routes them, watches the bus state, and services the periodic commands.
+#pragma once
+
+#include <cstdint>
+
+#include "drivers/can/actuator_command.hpp"
+#include "drivers/can/guidance_link.hpp"
+#include "drivers/hal/can.hpp"
+
+namespace tt::drivers::can {
+
+inline constexpr std::uint32_t kMaxRxFramesPerPoll = 32U;
+
+struct CanNodeConfig {
+  GuidanceLinkConfig guidance{};
+  ActuatorConfig drawbar{};
+  ActuatorConfig pedal{};
+};
+
+[[nodiscard]] bool validate(const CanNodeConfig& c, const char** field) noexcept;
+
+struct BusCounters {
+  std::uint32_t frames_rx = 0U;
+  std::uint32_t standard_frames = 0U;   ///< 11-bit frames (not used here, ignored)
+  std::uint32_t unhandled = 0U;         ///< 29-bit frames of PGNs we do not consume
+  std::uint32_t rx_errors = 0U;         ///< receive() returned Error
+  std::uint32_t bus_off_events = 0U;    ///< transitions into bus-off seen by status()
+  std::uint32_t error_passive_events = 0U;
+  std::uint32_t recoveries = 0U;        ///< bus-off -> error-active/warning transitions
+};
+
+class CanNode {
+ public:
+  explicit CanNode(const CanNodeConfig& cfg) noexcept
+      : guidance_(cfg.guidance), drawbar_(cfg.drawbar), pedal_(cfg.pedal) {}
+
+  /// Read up to kMaxRxFramesPerPoll frames and route them; update the bus state.
+  void poll(hal::CanBus& bus, std::uint64_t now_us) noexcept;
+  /// Timeouts, handshake and all periodic commands.
+  void service(hal::CanBus& bus, std::uint64_t now_us) noexcept;
+
+  GuidanceLink& guidance() noexcept { return guidance_; }
+  ActuatorChannel& drawbar() noexcept { return drawbar_; }
+  ActuatorChannel& pedal() noexcept { return pedal_; }
+  [[nodiscard]] const GuidanceLink& guidance() const noexcept { return guidance_; }
+  [[nodiscard]] const ActuatorChannel& drawbar() const noexcept { return drawbar_; }
+  [[nodiscard]] const ActuatorChannel& pedal() const noexcept { return pedal_; }
+
+  [[nodiscard]] hal::CanBusState bus_state() const noexcept { return state_; }
+  [[nodiscard]] bool bus_off() const noexcept { return state_ == hal::CanBusState::BusOff; }
+  /// Any transmit fault or bus-off right now.
+  [[nodiscard]] bool fault() const noexcept {
+    return bus_off() || guidance_.tx().fault() || drawbar_.fault() || pedal_.fault();
+  }
+  [[nodiscard]] const BusCounters& counters() const noexcept { return counters_; }
+
+ private:
+  void track_state(hal::CanBusState s) noexcept;
+
+  GuidanceLink guidance_;
+  ActuatorChannel drawbar_;
+  ActuatorChannel pedal_;
+  BusCounters counters_{};
+  hal::CanBusState state_ = hal::CanBusState::ErrorActive;
+};
+
+}  // namespace tt::drivers::can

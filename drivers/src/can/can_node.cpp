@@ -1,0 +1,65 @@
+#include "drivers/can/can_node.hpp"
+
+namespace tt::drivers::can {
+
+bool validate(const CanNodeConfig& c, const char** field) noexcept {
+  if (!validate(c.guidance, field) || !validate(c.drawbar, field) || !validate(c.pedal, field)) {
+    return false;
+  }
+  if (c.drawbar.can_id == c.pedal.can_id) {
+    if (field != nullptr) {
+      *field = "can_id";
+    }
+    return false;
+  }
+  return true;
+}
+
+void CanNode::track_state(hal::CanBusState s) noexcept {
+  if (s == state_) {
+    return;
+  }
+  if (s == hal::CanBusState::BusOff) {
+    ++counters_.bus_off_events;
+  } else if (s == hal::CanBusState::ErrorPassive) {
+    ++counters_.error_passive_events;
+  } else if (state_ == hal::CanBusState::BusOff &&
+             (s == hal::CanBusState::ErrorActive || s == hal::CanBusState::ErrorWarning)) {
+    ++counters_.recoveries;
+  } else {
+    // other transitions are only recorded in state_
+  }
+  state_ = s;
+}
+
+void CanNode::poll(hal::CanBus& bus, std::uint64_t now_us) noexcept {
+  for (std::uint32_t i = 0U; i < kMaxRxFramesPerPoll; ++i) {
+    hal::CanFrame f{};
+    const hal::CanRxResult r = bus.receive(f);
+    if (r == hal::CanRxResult::Empty) {
+      break;
+    }
+    if (r == hal::CanRxResult::Error) {
+      ++counters_.rx_errors;
+      break;
+    }
+    ++counters_.frames_rx;
+    if (!f.extended) {
+      ++counters_.standard_frames;
+      continue;
+    }
+    if (!guidance_.on_frame(f, now_us)) {
+      ++counters_.unhandled;
+    }
+  }
+  track_state(bus.status().state);
+}
+
+void CanNode::service(hal::CanBus& bus, std::uint64_t now_us) noexcept {
+  guidance_.service(bus, now_us);
+  drawbar_.service(bus, now_us);
+  pedal_.service(bus, now_us);
+  track_state(bus.status().state);
+}
+
+}  // namespace tt::drivers::can
