@@ -16,6 +16,10 @@ function(tt_project_code target)
     return()
   endif()
   target_compile_options(${target} PRIVATE ${TT_WARNINGS})
+  # IEEE semantics as written: no fused multiply-add contraction (GCC's default for C++ is
+  # -ffp-contract=fast, which fuses on aarch64 and Cortex-M7 but not on baseline x86-64), so
+  # float results do not depend on the target's FMA unit.
+  target_compile_options(${target} PRIVATE -ffp-contract=off)
 endfunction()
 
 function(tt_control_path target)
