@@ -28,15 +28,24 @@ for p in "${PACKAGES[@]}"; do
   fi
 done
 
-if [ ${#missing[@]} -eq 0 ]; then
-  echo "setup: all ${#PACKAGES[@]} packages present"
-  exit 0
-fi
-
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
-echo "setup: installing ${#missing[@]} packages: ${missing[*]}"
 export DEBIAN_FRONTEND=noninteractive
-$SUDO apt-get update -qq
-$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+updated=0
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup: all ${#PACKAGES[@]} packages present"
+else
+  echo "setup: installing ${#missing[@]} packages: ${missing[*]}"
+  $SUDO apt-get update -qq
+  updated=1
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+# Debian's own amd64 kernel and its CAN modules for the real-kernel SocketCAN test
+# (a Debian package, fetched with apt-get download into /var/cache/tt-vm).
+here=$(cd "$(dirname "$0")" && pwd)
+if ! TT_VM_CACHE=${TT_VM_CACHE:-/var/cache/tt-vm} $SUDO bash "$here/vm/fetch-kernel.sh" >/dev/null 2>&1; then
+  [ "$updated" -eq 1 ] || $SUDO apt-get update -qq
+  $SUDO bash "$here/vm/fetch-kernel.sh" >/dev/null
+fi
 echo "setup: done"
