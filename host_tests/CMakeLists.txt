@@ -26,7 +26,7 @@ endfunction()
 # Every host_tests/<area>/<part>/CMakeLists.txt (and host_tests/<area>/CMakeLists.txt).
 set(_areas base solver drivers firmware board)
 if(TT_IS_HOST)
-  list(APPEND _areas tools bench vm)  # host-only tooling, benchmarks, the real-kernel VM test
+  list(APPEND _areas tools bench vm fuzz)  # host-only tooling, benchmarks, the real-kernel VM test
 endif()
 foreach(dir IN LISTS _areas)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)

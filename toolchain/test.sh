@@ -3,13 +3,14 @@
 #   host-debug     GoogleTest suites, -Og with assertions
 #   host-asan      the same under AddressSanitizer + UndefinedBehaviorSanitizer
 #   aarch64-linux  the same suites cross-built, run under qemu-aarch64
-#   cortex-m7      target images under qemu-system-arm (self-test, no-heap link guard, PIL)
+#   cortex-m7      target images under qemu-system-arm (self-test, no-heap link guard, PIL, audits)
+#   fuzz           libFuzzer targets (clang, ASan + UBSan), a short fixed-time run each
 # Usage: toolchain/test.sh [preset...]   (default: all four)
 # Ends with one summary line "tests: N passed, M failed".
 set -uo pipefail
 cd "$(dirname "$0")/.."
 presets=("$@")
-[ ${#presets[@]} -gt 0 ] || presets=(host-debug host-asan aarch64-linux cortex-m7)
+[ ${#presets[@]} -gt 0 ] || presets=(host-debug host-asan aarch64-linux cortex-m7 fuzz)
 jobs=${TT_JOBS:-$(nproc)}
 
 total_pass=0

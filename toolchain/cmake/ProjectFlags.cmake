@@ -31,7 +31,7 @@ function(tt_control_path target)
   tt_project_code(${target})
   target_compile_options(${target} PRIVATE
     $<$<COMPILE_LANGUAGE:CXX>:-fno-exceptions -fno-rtti -fno-threadsafe-statics>
-    -fstack-usage -fcallgraph-info=su)
+    $<$<CXX_COMPILER_ID:GNU>:-fstack-usage -fcallgraph-info=su>)
   target_compile_definitions(${target} PUBLIC EIGEN_NO_MALLOC)
   set_property(TARGET ${target} PROPERTY TT_CONTROL_PATH ON)
 endfunction()
