@@ -1,0 +1,509 @@
+// Gauss-Newton RTI for the tractor-trailer CeNMPC: see solver/nmpc.hpp for the API and
+// docs/nmpc.md for the design (condensing, sparsity, timings).
+#include "solver/nmpc.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+
+namespace tt::solver {
+
+namespace {
+
+template <typename Derived>
+bool all_finite(const Eigen::MatrixBase<Derived>& m) noexcept {
+  // (x - x) is 0 for finite x and NaN for Inf/NaN; one reduction, no branches per element.
+  return ((m.derived().array() - m.derived().array()) == 0).all();
+}
+
+template <std::size_t kSize>
+bool all_finite(const std::array<double, kSize>& a) noexcept {
+  for (std::size_t i = 0; i < kSize; ++i) {
+    if (!std::isfinite(a[i])) {
+      return false;
+    }
+  }
+  return true;
+}
+
+constexpr std::size_t uz(int i) noexcept { return static_cast<std::size_t>(i); }
+
+}  // namespace
+
+// ---- sparse products with A_k = I + a02 e0 e2' + a12 e1 e2' + a35 e3 e5' + a45 e4 e5' --------
+// (written out so that the structurally zero entries cost nothing)
+#define TT_APPLY_A(L, v, c)              \
+  do {                                   \
+    (v)(kXt, c) += (L).a02 * (v)(kTheta, c); \
+    (v)(kYt, c) += (L).a12 * (v)(kTheta, c); \
+    (v)(kXi, c) += (L).a35 * (v)(kPsi, c);   \
+    (v)(kYi, c) += (L).a45 * (v)(kPsi, c);   \
+  } while (false)
+#define TT_APPLY_AT(L, v, c)                                             \
+  do {                                                                   \
+    (v)(kTheta, c) += (L).a02 * (v)(kXt, c) + (L).a12 * (v)(kYt, c);     \
+    (v)(kPsi, c) += (L).a35 * (v)(kXi, c) + (L).a45 * (v)(kYi, c);       \
+  } while (false)
+
+template <typename S>
+Status Nmpc<S>::init(const NmpcSettings& st, const perf::CycleClock& clock) noexcept {
+  initialised_ = false;
+  if (!all_finite(st.q) || !all_finite(st.r) || !all_finite(st.s) || !all_finite(st.u_min) ||
+      !all_finite(st.u_max) || !all_finite(st.x_min) || !all_finite(st.x_max) ||
+      !all_finite(st.p_nominal) || !std::isfinite(st.state_bound_weight) || !std::isfinite(st.qp_tol) ||
+      !std::isfinite(st.geometry.L_t) || !std::isfinite(st.geometry.L_i) || !std::isfinite(st.geometry.l) ||
+      !(st.geometry.L_t > 0.0) || !(st.geometry.L_i > 0.0)) {
+    return Status::kNaN;
+  }
+  for (std::size_t i = 0; i < uz(kNx); ++i) {
+    if (st.q[i] < 0.0 || st.s[i] < 0.0) {
+      return Status::kNaN;
+    }
+    if (st.x_min[i] > st.x_max[i]) {
+      return Status::kInfeasible;
+    }
+  }
+  for (std::size_t i = 0; i < uz(kNu); ++i) {
+    if (!(st.r[i] > 0.0)) {
+      return Status::kNaN;
+    }
+    if (st.u_min[i] > st.u_max[i]) {
+      return Status::kInfeasible;
+    }
+  }
+  if (st.qp_max_iter < 1 || st.state_bound_weight < 0.0 || st.qp_tol < 0.0) {
+    return Status::kInfeasible;
+  }
+  settings_ = st;
+  clock_ = clock;
+  model_.configure(st.geometry, st.variant);
+  has_state_bounds_ = false;
+  for (int i = 0; i < kNx; ++i) {
+    q_(i) = static_cast<S>(st.q[uz(i)]);
+    s_(i) = static_cast<S>(st.s[uz(i)]);
+    const bool lo = std::abs(st.x_min[uz(i)]) < kNoBound;
+    const bool hi = std::abs(st.x_max[uz(i)]) < kNoBound;
+    x_min_(i) = lo ? static_cast<S>(st.x_min[uz(i)]) : -std::numeric_limits<S>::infinity();
+    x_max_(i) = hi ? static_cast<S>(st.x_max[uz(i)]) : std::numeric_limits<S>::infinity();
+    has_state_bounds_ = has_state_bounds_ || lo || hi;
+  }
+  for (int i = 0; i < kNu; ++i) {
+    r_(i) = static_cast<S>(st.r[uz(i)]);
+    u_min_(i) = static_cast<S>(st.u_min[uz(i)]);
+    u_max_(i) = static_cast<S>(st.u_max[uz(i)]);
+  }
+  for (int i = 0; i < kNp; ++i) {
+    p_lin_(i) = static_cast<S>(st.p_nominal[uz(i)]);
+  }
+  p_next_ = p_lin_;
+  dt_ = static_cast<S>(kTs);
+  for (int k = 0; k <= kN; ++k) {
+    wb_[uz(k)].setZero();
+    bound_[uz(k)].setZero();
+  }
+  s_bar_.setZero();
+  u_bar_.setZero();
+  x_pred_.setZero();
+  u_pred_.setZero();
+  xref_last_.setZero();
+  uref_last_.setZero();
+  H_.setZero();
+  lb_.setZero();
+  ub_.setZero();
+  dz_.setZero();
+  ds0_.setZero();
+  dp_.setZero();
+  u_last_valid_ = Input<S>::Zero().cwiseMax(u_min_).cwiseMin(u_max_);
+  stats_ = NmpcStats<S>{};
+  timings_ = NmpcTimings{};
+  prep_ticks_ = 0U;
+  reset();
+  initialised_ = true;
+  return Status::kOk;
+}
+
+template <typename S>
+void Nmpc<S>::reset() noexcept {
+  have_traj_ = false;
+  prepared_ = false;
+  step_pending_ = false;
+  ws_.fill(Qp::Bound::kFree);
+}
+
+template <typename S>
+void Nmpc<S>::safe_output(const Input<S>& candidate, Input<S>& u0_out) const noexcept {
+  const Input<S> c = all_finite(candidate) ? candidate : Input<S>::Zero();
+  u0_out = c.cwiseMax(u_min_).cwiseMin(u_max_);
+}
+
+template <typename S>
+void Nmpc<S>::stage_weights(int k, State<S>& w) const noexcept {
+  w = (k == kN) ? s_ : q_;
+  if (has_state_bounds_) {
+    w += wb_[uz(k)];
+  }
+}
+
+template <typename S>
+void Nmpc<S>::initialise_trajectory(const State<S>& x0, const Input<S>& u) noexcept {
+  const Input<S> uc = u.cwiseMax(u_min_).cwiseMin(u_max_);
+  s_bar_.col(0) = x0;
+  for (int k = 0; k < kN; ++k) {
+    u_bar_.col(k) = uc;
+    State<S> xn;
+    integrate(model_, State<S>(s_bar_.col(k)), uc, p_lin_, dt_, xn);
+    s_bar_.col(k + 1) = xn;
+  }
+  ws_.fill(Qp::Bound::kFree);
+  have_traj_ = true;
+  step_pending_ = false;
+}
+
+template <typename S>
+void Nmpc<S>::expand_last_step() noexcept {
+  // The linearised expansion computed in feedback(): s <- s + delta s, u <- u + delta u.
+  s_bar_ = x_pred_;
+  u_bar_ = u_pred_;
+  p_lin_ = p_next_;
+}
+
+template <typename S>
+void Nmpc<S>::shift_trajectory() noexcept {
+  for (int k = 0; k < kN; ++k) {
+    s_bar_.col(k) = s_bar_.col(k + 1);
+  }
+  for (int k = 0; k + 1 < kN; ++k) {
+    u_bar_.col(k) = u_bar_.col(k + 1);
+  }
+  State<S> xn;
+  integrate(model_, State<S>(s_bar_.col(kN - 1)), Input<S>(u_bar_.col(kN - 1)), p_lin_, dt_, xn);
+  s_bar_.col(kN) = xn;
+  for (int j = 0; j + kNu < kNv; ++j) {
+    ws_[uz(j)] = ws_[uz(j + kNu)];
+  }
+}
+
+template <typename S>
+Status Nmpc<S>::linearise() noexcept {
+  S check = S(0);
+  for (int k = 0; k < kN; ++k) {
+    Sensitivities<S> sens;
+    integrate_sens(model_, State<S>(s_bar_.col(k)), Input<S>(u_bar_.col(k)), p_lin_, dt_, sens);
+    StageLin& L = lin_[uz(k)];
+    L.a02 = sens.A(kXt, kTheta);
+    L.a12 = sens.A(kYt, kTheta);
+    L.a35 = sens.A(kXi, kPsi);
+    L.a45 = sens.A(kYi, kPsi);
+    L.B = sens.B;
+    L.P = sens.P;
+    L.c = sens.x_next - s_bar_.col(k + 1);
+    check += L.c.sum() + L.B.sum() + L.P.sum() + L.a02 + L.a35;
+  }
+  if (has_state_bounds_) {
+    // Gauss-Newton on the hinge residual: penalise the components that violate a bound at the
+    // linearisation point.
+    const S rho = static_cast<S>(settings_.state_bound_weight);
+    for (int k = 1; k <= kN; ++k) {
+      for (int i = 0; i < kNx; ++i) {
+        const S xi = s_bar_(i, k);
+        if (xi > x_max_(i)) {
+          wb_[uz(k)](i) = rho;
+          bound_[uz(k)](i) = x_max_(i);
+        } else if (xi < x_min_(i)) {
+          wb_[uz(k)](i) = rho;
+          bound_[uz(k)](i) = x_min_(i);
+        } else {
+          wb_[uz(k)](i) = S(0);
+          bound_[uz(k)](i) = S(0);
+        }
+      }
+    }
+  }
+  return (check - check) == S(0) ? Status::kOk : Status::kNaN;
+}
+
+template <typename S>
+Status Nmpc<S>::condense() noexcept {
+  // H = sum_k G_k' W_k G_k + blockdiag(R), G_k = d x_k / d u (k > j blocks). Column block j:
+  // forward G_{k,j} (sparse A), backward Lambda_m = W_m G_{m,j} + A_m' Lambda_{m+1},
+  // H_{i,j} = B_i' Lambda_{i+1} for i <= j. O(N^2) sparse 6x2 products.
+  for (int j = 0; j < kN; ++j) {
+    gcol_[uz(j + 1)] = lin_[uz(j)].B;
+    for (int k = j + 1; k < kN; ++k) {
+      InputJac<S>& g = gcol_[uz(k + 1)];
+      g = gcol_[uz(k)];
+      for (int c = 0; c < kNu; ++c) {
+        TT_APPLY_A(lin_[uz(k)], g, c);
+      }
+    }
+    InputJac<S> lam = InputJac<S>::Zero();
+    for (int m = kN; m >= 1; --m) {
+      if (m < kN) {
+        for (int c = 0; c < kNu; ++c) {
+          TT_APPLY_AT(lin_[uz(m)], lam, c);
+        }
+      }
+      if (m > j) {
+        State<S> w;
+        stage_weights(m, w);
+        lam += w.asDiagonal() * gcol_[uz(m)];
+      }
+      const int i = m - 1;
+      if (i <= j) {
+        const Eigen::Matrix<S, kNu, kNu> hij = lin_[uz(i)].B.transpose() * lam;
+        H_.template block<kNu, kNu>(kNu * i, kNu * j) = hij;
+        H_.template block<kNu, kNu>(kNu * j, kNu * i) = hij.transpose();
+      }
+    }
+    H_(kNu * j, kNu * j) += r_(0);
+    H_(kNu * j + 1, kNu * j + 1) += r_(1);
+  }
+  // Bounds of delta u; working-set variables sit exactly on their bound.
+  for (int k = 0; k < kN; ++k) {
+    for (int i = 0; i < kNu; ++i) {
+      const int idx = kNu * k + i;
+      S& u = u_bar_(i, k);
+      u = std::min(std::max(u, u_min_(i)), u_max_(i));
+      if (ws_[uz(idx)] == Qp::Bound::kLower) {
+        u = u_min_(i);  // was fixed there by the last QP (up to rounding of u + delta u)
+      } else if (ws_[uz(idx)] == Qp::Bound::kUpper) {
+        u = u_max_(i);
+      }
+      lb_(idx) = u_min_(i) - u;
+      ub_(idx) = u_max_(i) - u;
+    }
+  }
+  return qp_.factorise(H_, ws_);
+}
+
+template <typename S>
+Status Nmpc<S>::prepare() noexcept {
+  return prepare_impl(settings_.shift, nullptr);
+}
+
+template <typename S>
+Status Nmpc<S>::prepare(const Params<S>& p_predicted) noexcept {
+  if (!all_finite(p_predicted)) {
+    ++stats_.nan_faults;
+    return initialised_ ? Status::kNaN : Status::kNotInitialised;
+  }
+  return prepare_impl(settings_.shift, &p_predicted);
+}
+
+template <typename S>
+Status Nmpc<S>::prepare_impl(bool shift, const Params<S>* p_override) noexcept {
+  if (!initialised_) {
+    return Status::kNotInitialised;
+  }
+  timings_.prep.begin(clock_);
+  Status st = Status::kOk;
+  if (step_pending_) {
+    expand_last_step();
+    step_pending_ = false;
+    if (shift) {
+      shift_trajectory();
+    }
+  }
+  if (p_override != nullptr) {
+    p_lin_ = *p_override;
+  }
+  if (have_traj_) {
+    timings_.lin.begin(clock_);
+    st = linearise();
+    timings_.lin.end(clock_);
+    if (st == Status::kOk) {
+      timings_.cond.begin(clock_);
+      st = condense();
+      timings_.cond.end(clock_);
+    }
+    if (st != Status::kOk) {
+      reset();  // a NaN trajectory is never reused: the next feedback cold-starts
+      ++stats_.nan_faults;
+    }
+    prepared_ = st == Status::kOk;
+  }
+  prep_ticks_ = timings_.prep.end(clock_);
+  return st;
+}
+
+template <typename S>
+Status Nmpc<S>::feedback(const State<S>& x0, const Params<S>& p, const StateRefs<S>& xref,
+                         const Input<S>& uref, Input<S>& u0_out) noexcept {
+  if (!initialised_) {
+    u0_out.setZero();
+    return Status::kNotInitialised;
+  }
+  timings_.fb.begin(clock_);
+  Status st = Status::kOk;
+  if (!all_finite(x0) || !all_finite(p) || !all_finite(xref) || !all_finite(uref)) {
+    st = Status::kNaN;
+  }
+  if (st == Status::kOk && !prepared_) {
+    // No valid preparation (first call, after a fault, or prepare() skipped): do it here.
+    if (step_pending_ || !have_traj_) {
+      if (!have_traj_) {
+        p_lin_ = p;
+        initialise_trajectory(x0, uref);
+        ++stats_.cold_starts;
+      }
+      const std::uint32_t keep = prep_ticks_;
+      st = prepare_impl(settings_.shift, nullptr);
+      prep_ticks_ = keep;
+    } else {
+      st = prepare_impl(false, nullptr);
+    }
+    timings_.fb.begin(clock_);  // prepare_impl does not touch the fb probe; restart it anyway
+  }
+  if (st != Status::kOk) {
+    ++stats_.nan_faults;
+    safe_output(u_last_valid_, u0_out);
+    stats_.status = Status::kNaN;
+    timings_.fb.end(clock_);
+    return Status::kNaN;
+  }
+  timings_.qp.begin(clock_);
+  ds0_ = x0 - s_bar_.col(0);
+  dp_ = p - p_lin_;
+  // Forward: delta_{k+1} = A_k delta_k + c_k + P_k dp; weighted residuals h_k.
+  State<S> d = ds0_;
+  x_pred_.col(0) = x0;
+  for (int k = 0; k < kN; ++k) {
+    const StageLin& L = lin_[uz(k)];
+    TT_APPLY_A(L, d, 0);
+    d += L.c;
+    d.noalias() += L.P * dp_;
+    const int m = k + 1;
+    State<S> w;
+    stage_weights(m, w);
+    State<S> xm = s_bar_.col(m) + d;
+    x_pred_.col(m) = xm;  // free response (delta u = 0); completed below
+    State<S> hm = w.cwiseProduct(xm - xref.col(m));
+    if (has_state_bounds_) {
+      // w already includes wb; correct the bound part: wb (x - bound) instead of wb (x - xref).
+      hm += wb_[uz(m)].cwiseProduct(xref.col(m) - bound_[uz(m)]);
+    }
+    h_[uz(m)] = hm;
+  }
+  // Backward: Lambda_m = h_m + A_m' Lambda_{m+1}; g_{m-1} = B_{m-1}' Lambda_m + R (u - uref).
+  State<S> lam = State<S>::Zero();
+  for (int m = kN; m >= 1; --m) {
+    if (m < kN) {
+      TT_APPLY_AT(lin_[uz(m)], lam, 0);
+    }
+    lam += h_[uz(m)];
+    const int i = m - 1;
+    g_.template segment<kNu>(kNu * i) = lin_[uz(i)].B.transpose() * lam +
+                                       r_.cwiseProduct(u_bar_.col(i) - uref);
+  }
+  dz_.setZero();
+  const S eps = std::numeric_limits<S>::epsilon();
+  const S tol = std::max(static_cast<S>(settings_.qp_tol), S(1000) * eps) *
+                std::max(S(1), g_.cwiseAbs().maxCoeff());
+  const typename Qp::Result res =
+      qp_.solve(H_, g_, lb_, ub_, dz_, ws_, settings_.qp_max_iter, tol);
+  timings_.qp.end(clock_);
+  stats_.qp_status = res.status;
+  stats_.qp_iterations = res.iterations;
+  stats_.kkt_residual = res.kkt_residual;
+  stats_.active_bounds = res.active;
+  if (res.status == Status::kNaN || !all_finite(dz_)) {
+    ++stats_.nan_faults;
+    reset();
+    safe_output(u_last_valid_, u0_out);
+    stats_.status = Status::kNaN;
+    timings_.fb.end(clock_);
+    return Status::kNaN;
+  }
+  // First input (clamped: never outside the bounds, also not by rounding).
+  const Input<S> u0 = (u_bar_.col(0) + dz_.template segment<kNu>(0)).cwiseMax(u_min_).cwiseMin(u_max_);
+  u0_out = u0;
+  u_last_valid_ = u0;
+  // Expansion of the step: states by the linearised dynamics, inputs u + delta u.
+  d = ds0_;
+  for (int k = 0; k < kN; ++k) {
+    const StageLin& L = lin_[uz(k)];
+    const Input<S> du = dz_.template segment<kNu>(kNu * k);
+    u_pred_.col(k) = (u_bar_.col(k) + du).cwiseMax(u_min_).cwiseMin(u_max_);
+    TT_APPLY_A(L, d, 0);
+    d += L.c;
+    d.noalias() += L.P * dp_;
+    d.noalias() += L.B * du;
+    x_pred_.col(k + 1) = s_bar_.col(k + 1) + d;
+  }
+  S defect = S(0);
+  for (int k = 0; k < kN; ++k) {
+    defect = std::max(defect, lin_[uz(k)].c.cwiseAbs().maxCoeff());
+  }
+  max_defect_ = defect;
+  stats_.step_norm = std::max(dz_.cwiseAbs().maxCoeff(), ds0_.cwiseAbs().maxCoeff());
+  p_next_ = p;
+  xref_last_ = xref;
+  uref_last_ = uref;
+  step_pending_ = true;
+  prepared_ = false;
+  st = res.status == Status::kOk ? Status::kOk : Status::kMaxIter;
+  if (st == Status::kMaxIter) {
+    ++stats_.maxiter_events;
+  }
+  stats_.status = st;
+  const std::uint32_t fb_ticks = timings_.fb.end(clock_);
+  timings_.total.record(prep_ticks_ + fb_ticks);
+  prep_ticks_ = 0U;
+  return st;
+}
+
+template <typename S>
+Status Nmpc<S>::solve(const State<S>& x0, const Params<S>& p, const StateRefs<S>& xref,
+                      const Input<S>& uref, Input<S>& u0_out, int max_gn_iter, S step_tol,
+                      int& gn_iterations) noexcept {
+  constexpr int kGnCap = 200;  // compile-time bound of the loop
+  gn_iterations = 0;
+  Status st = Status::kMaxIter;
+  const int cap = std::min(std::max(max_gn_iter, 1), kGnCap);
+  for (int it = 0; it < kGnCap; ++it) {
+    if (it >= cap) {
+      break;
+    }
+    if (have_traj_) {
+      const Status ps = prepare_impl(false, &p);
+      if (ps != Status::kOk) {
+        safe_output(u_last_valid_, u0_out);
+        return ps;
+      }
+    }
+    const Status fs = feedback(x0, p, xref, uref, u0_out);
+    ++gn_iterations;
+    if (fs == Status::kNaN || fs == Status::kNotInitialised) {
+      return fs;
+    }
+    if (fs == Status::kOk && stats_.step_norm <= step_tol && max_defect_ <= step_tol) {
+      st = Status::kOk;
+      break;
+    }
+  }
+  return st;
+}
+
+template <typename S>
+S Nmpc<S>::trajectory_cost() const noexcept {
+  S j = S(0);
+  for (int k = 1; k <= kN; ++k) {
+    const State<S> e = x_pred_.col(k) - xref_last_.col(k);
+    const State<S>& w = (k == kN) ? s_ : q_;
+    j += e.cwiseProduct(e).dot(w);
+  }
+  for (int k = 0; k < kN; ++k) {
+    const Input<S> e = u_pred_.col(k) - uref_last_;
+    j += e.cwiseProduct(e).dot(r_);
+  }
+  return j;
+}
+
+#undef TT_APPLY_A
+#undef TT_APPLY_AT
+
+template class Nmpc<float>;
+template class Nmpc<double>;
+
+}  // namespace tt::solver
