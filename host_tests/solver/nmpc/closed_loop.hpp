@@ -84,7 +84,10 @@ LoopLog run_closed_loop(const LoopOptions& opt) {
       ++log.bad_status;
     }
     const Input<double> ud = u.template cast<double>();
-    if (!(std::abs(ud(0)) <= opt.settings.u_max[0] + 1e-12 && std::abs(ud(1)) <= opt.settings.u_max[1] + 1e-12)) {
+    // Bounds as the solver holds them (in S): exact, no tolerance.
+    const double b0 = static_cast<double>(static_cast<S>(opt.settings.u_max[0]));
+    const double b1 = static_cast<double>(static_cast<S>(opt.settings.u_max[1]));
+    if (!(std::abs(ud(0)) <= b0 && std::abs(ud(1)) <= b1)) {
       log.bounds_ok = false;
     }
     log.ut.push_back(ud(0));
