@@ -1,3 +1,13 @@
 tt_add_gtest(test_solver_nmpc
   SOURCES nmpc_test.cpp box_qp_test.cpp
   LIBS tt::solver)
+
+# Oracle: the same discretised OCP solved by Ipopt (host only; Debian coinor-libipopt-dev).
+if(TT_IS_HOST)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)  # keeps its -DHAVE_CSTDDEF
+  tt_add_gtest(test_solver_nmpc_ipopt
+    SOURCES nmpc_ipopt_test.cpp
+    LIBS tt::solver PkgConfig::IPOPT
+    LABELS oracle)
+endif()
