@@ -1,0 +1,51 @@
+#include "drivers/gnss/gnss_driver.hpp"
+
+namespace tt::drivers::gnss {
+
+GnssDriver::GnssDriver(hal::Uart& uart, const GnssConfig& cfg) noexcept : uart_(uart), fixes_(cfg) {}
+
+void GnssDriver::drain(std::uint64_t now_us) noexcept {
+  Message m;
+  for (std::size_t i = 0U; i < kMaxMessagesPerRead; ++i) {
+    if (parser_.next(ring_, m) != ParseStatus::kMessage) {
+      break;
+    }
+    static_cast<void>(fixes_.apply(m, now_us));
+  }
+  if (ring_.full()) {
+    // Cannot happen with frames <= capacity; defensive: make room rather than stall.
+    ring_.discard(1U);
+    count(ring_overflow_);
+  }
+}
+
+void GnssDriver::poll(std::uint64_t now_us) noexcept {
+  for (std::size_t r = 0U; r < kMaxReadsPerPoll; ++r) {
+    std::size_t span = 0U;
+    std::uint8_t* dst = ring_.write_span(&span);
+    const std::size_t got = span == 0U ? 0U : uart_.read(dst, span);
+    ring_.commit(got < span ? got : span);
+    drain(now_us);
+    if (got == 0U) {
+      break;
+    }
+  }
+}
+
+void GnssDriver::feed(const std::uint8_t* data, std::size_t n, std::uint64_t now_us) noexcept {
+  std::size_t off = 0U;
+  // Each pass pushes at least one byte (drain() leaves free space), so n passes suffice.
+  for (std::size_t pass = 0U; pass < n && off < n; ++pass) {
+    off += ring_.push(data + off, n - off);
+    drain(now_us);
+  }
+}
+
+GnssStats GnssDriver::stats() const noexcept {
+  GnssStats s = parser_.stats();
+  count(s.ring_overflow, ring_overflow_);
+  s.fixes = fixes_.fixes();
+  return s;
+}
+
+}  // namespace tt::drivers::gnss
