@@ -1,0 +1,24 @@
+# GNSS driver tests. The real-receiver captures live in the shared data set beside the
+# repository (CI clones the repo next to shared/); the path is compiled in and a missing
+# directory fails the tests.
+set(TT_GNSS_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data/gnss")
+if(NOT EXISTS "${TT_GNSS_DATA_DIR}/README.md")
+  message(WARNING "GNSS captures not found at ${TT_GNSS_DATA_DIR}: test_drivers_gnss_captures will fail")
+endif()
+
+# Host-only encoders / simulated receiver: from tt_board_sim on the host, compiled in otherwise.
+set(_board_sim_dir ${CMAKE_SOURCE_DIR}/board/sim)
+if(TARGET tt_board_sim)
+  set(_sim_libs tt_board_sim)
+  set(_sim_sources)
+else()
+  set(_sim_libs)
+  set(_sim_sources ${_board_sim_dir}/gnss_encoder.cpp ${_board_sim_dir}/gnss_sim.cpp)
+endif()
+
+tt_add_gtest(test_drivers_gnss_captures
+  SOURCES captures_test.cpp
+  LIBS tt::drivers)
+target_include_directories(test_drivers_gnss_captures PRIVATE ${_board_sim_dir})
+target_compile_definitions(test_drivers_gnss_captures PRIVATE TT_GNSS_DATA_DIR="${TT_GNSS_DATA_DIR}")
+
