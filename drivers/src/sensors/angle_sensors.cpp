@@ -196,4 +196,15 @@ AngleSample DrawbarAngleSensor::update(const hal::AdcReading& r, bool motion_exp
   return finish_good(deg, r.counts, faulted_, good_run_, cal_.recovery_samples, counters_);
 }
 
+CalCheck configure_sensors(const CalibrationRecord& rec, SteeringPotentiometer& pot,
+                           DrawbarAngleSensor& drawbar) noexcept {
+  const CalCheck c = validate(rec);
+  if (!c.ok() || !pot.configure(rec.pot) || !drawbar.configure(rec.drawbar)) {
+    pot.unconfigure();
+    drawbar.unconfigure();
+    return c.ok() ? CalCheck{CalStatus::BadField, "sensors"} : c;
+  }
+  return c;
+}
+
 }  // namespace tt::drivers::sensors

@@ -96,4 +96,10 @@ class DrawbarAngleSensor {
   bool faulted_ = true;
 };
 
+/// Validate a calibration record (magic, version, CRC-32, ranges) and configure both
+/// sensors from it. On any failure both sensors are left NotCalibrated (their outputs stay
+/// invalid and every sample is counted as not_calibrated) and the check says why.
+[[nodiscard]] CalCheck configure_sensors(const CalibrationRecord& rec, SteeringPotentiometer& pot,
+                                         DrawbarAngleSensor& drawbar) noexcept;
+
 }  // namespace tt::drivers::sensors
