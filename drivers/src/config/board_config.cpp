@@ -1,0 +1,596 @@
+#include "drivers/config/board_config.hpp"
+
+#include <limits>
+
+namespace tt::drivers::config {
+namespace {
+
+inline constexpr std::size_t kMaxConfigBytes = kMaxLines * kMaxLine;
+
+enum class Key : std::uint8_t {
+  CalCrc,
+  PotFullScale, PotOpenBelow, PotShortAbove, PotOffset, PotGain, PotTable, PotMaxAngle, PotRecovery,
+  BarFullScale, BarMinValid, BarMaxValid, BarZero, BarGain, BarMaxAngle, BarStuckBand, BarStuckSamples, BarRecovery,
+  CanInterface, CanOwn, CanValve, CanPeriod, CanInfoTimeout, CanTxFault,
+  DaId, DaMin, DaMax, DaRawPerUnit, DaRawOffset, DaPeriod,
+  PaId, PaMin, PaMax, PaRawPerUnit, PaRawOffset, PaPeriod,
+  GnssDevice, GnssBaud, AdcPotPath, AdcBarPath,
+  OriginLat, OriginLon, OriginHeight, PathFile,
+  RtTick, RtPriority, RtLock,
+  Count
+};
+
+struct KeyDef {
+  const char* name;
+  bool required;
+};
+
+constexpr std::size_t kKeyCount = static_cast<std::size_t>(Key::Count);
+constexpr KeyDef kKeys[kKeyCount] = {
+    {"calibration.crc32", true},
+    {"pot.adc_full_scale", false}, {"pot.open_circuit_below", false}, {"pot.short_circuit_above", false},
+    {"pot.offset_counts", true}, {"pot.gain_deg_per_count", true}, {"pot.table", false},
+    {"pot.max_abs_angle_deg", false}, {"pot.recovery_samples", false},
+    {"drawbar.adc_full_scale", false}, {"drawbar.min_valid_counts", false}, {"drawbar.max_valid_counts", false},
+    {"drawbar.zero_counts", true}, {"drawbar.gain_deg_per_count", true}, {"drawbar.max_abs_angle_deg", false},
+    {"drawbar.stuck_band_counts", false}, {"drawbar.stuck_samples", false}, {"drawbar.recovery_samples", false},
+    {"can.interface", true}, {"can.own_address", true}, {"can.valve_address", true},
+    {"can.command_period_us", false}, {"can.info_timeout_us", false}, {"can.tx_fault_after", false},
+    {"drawbar_actuator.can_id", true}, {"drawbar_actuator.min_command", false},
+    {"drawbar_actuator.max_command", false}, {"drawbar_actuator.raw_per_unit", false},
+    {"drawbar_actuator.raw_offset", false}, {"drawbar_actuator.period_us", false},
+    {"pedal_actuator.can_id", true}, {"pedal_actuator.min_command", false},
+    {"pedal_actuator.max_command", false}, {"pedal_actuator.raw_per_unit", false},
+    {"pedal_actuator.raw_offset", false}, {"pedal_actuator.period_us", false},
+    {"gnss.device", true}, {"gnss.baud", true}, {"adc.pot_path", false}, {"adc.drawbar_path", false},
+    {"origin.lat_deg", true}, {"origin.lon_deg", true}, {"origin.height_m", false}, {"path.file", true},
+    {"rt.tick_period_us", false}, {"rt.priority", false}, {"rt.lock_memory", false},
+};
+
+// ---- small string helpers (bounded by the slice length) ----
+
+struct Slice {
+  const char* p = nullptr;
+  std::size_t n = 0U;
+};
+
+bool is_space(char c) noexcept { return c == ' ' || c == '\t' || c == '\r'; }
+
+Slice trim(Slice s) noexcept {
+  while (s.n > 0U && is_space(s.p[0])) {
+    ++s.p;
+    --s.n;
+  }
+  while (s.n > 0U && is_space(s.p[s.n - 1U])) {
+    --s.n;
+  }
+  return s;
+}
+
+bool equals(Slice s, const char* z) noexcept {
+  std::size_t i = 0U;
+  for (; i < s.n; ++i) {
+    if (z[i] == '\0' || z[i] != s.p[i]) {
+      return false;
+    }
+  }
+  return z[i] == '\0';
+}
+
+void copy_key(char (&dst)[48], Slice s) noexcept {
+  std::size_t n = s.n < sizeof(dst) - 1U ? s.n : sizeof(dst) - 1U;
+  for (std::size_t i = 0U; i < n; ++i) {
+    dst[i] = s.p[i];
+  }
+  dst[n] = '\0';
+}
+
+void copy_z(char (&dst)[48], const char* a, const char* b) noexcept {
+  std::size_t k = 0U;
+  for (std::size_t i = 0U; a != nullptr && a[i] != '\0' && k < sizeof(dst) - 1U; ++i) {
+    dst[k++] = a[i];
+  }
+  for (std::size_t i = 0U; b != nullptr && b[i] != '\0' && k < sizeof(dst) - 1U; ++i) {
+    dst[k++] = b[i];
+  }
+  dst[k] = '\0';
+}
+
+// ---- number parsing ----
+
+/// Integer: optional sign, decimal or 0x-hex digits. Range-limited to int64 / 2.
+bool parse_int(Slice s, std::int64_t& out) noexcept {
+  s = trim(s);
+  if (s.n == 0U) {
+    return false;
+  }
+  bool neg = false;
+  std::size_t i = 0U;
+  if (s.p[0] == '-' || s.p[0] == '+') {
+    neg = s.p[0] == '-';
+    i = 1U;
+  }
+  std::uint64_t base = 10U;
+  if (s.n >= i + 2U && s.p[i] == '0' && (s.p[i + 1U] == 'x' || s.p[i + 1U] == 'X')) {
+    base = 16U;
+    i += 2U;
+  }
+  if (i >= s.n || s.n - i > 16U) {
+    return false;
+  }
+  std::uint64_t v = 0U;
+  for (; i < s.n; ++i) {
+    const char c = s.p[i];
+    std::uint64_t d = 0U;
+    if (c >= '0' && c <= '9') {
+      d = static_cast<std::uint64_t>(c - '0');
+    } else if (base == 16U && c >= 'a' && c <= 'f') {
+      d = static_cast<std::uint64_t>(c - 'a') + 10U;
+    } else if (base == 16U && c >= 'A' && c <= 'F') {
+      d = static_cast<std::uint64_t>(c - 'A') + 10U;
+    } else {
+      return false;
+    }
+    v = v * base + d;  // <= 16 hex / 16 decimal digits: no overflow of uint64
+  }
+  if (v > (std::uint64_t{1} << 62U)) {
+    return false;
+  }
+  out = neg ? -static_cast<std::int64_t>(v) : static_cast<std::int64_t>(v);
+  return true;
+}
+
+/// Decimal: optional sign, digits, optional '.' and digits. mantissa * 10^-frac.
+bool parse_decimal(Slice s, std::int64_t& mantissa, unsigned& frac) noexcept {
+  s = trim(s);
+  if (s.n == 0U) {
+    return false;
+  }
+  bool neg = false;
+  std::size_t i = 0U;
+  if (s.p[0] == '-' || s.p[0] == '+') {
+    neg = s.p[0] == '-';
+    i = 1U;
+  }
+  std::uint64_t m = 0U;
+  unsigned digits = 0U;
+  unsigned f = 0U;
+  bool dot = false;
+  for (; i < s.n; ++i) {
+    const char c = s.p[i];
+    if (c == '.' && !dot) {
+      dot = true;
+      continue;
+    }
+    if (c < '0' || c > '9') {
+      return false;
+    }
+    if (digits >= 17U) {
+      return false;  // more precision than float64 carries
+    }
+    m = m * 10U + static_cast<std::uint64_t>(c - '0');
+    if (m != 0U || dot) {
+      ++digits;
+    }
+    if (dot) {
+      ++f;
+    }
+  }
+  mantissa = neg ? -static_cast<std::int64_t>(m) : static_cast<std::int64_t>(m);
+  frac = f;
+  return true;
+}
+
+bool has_digit(Slice s) noexcept {
+  for (std::size_t i = 0U; i < s.n; ++i) {
+    if (s.p[i] >= '0' && s.p[i] <= '9') {
+      return true;
+    }
+  }
+  return false;
+}
+
+constexpr std::int64_t kPow10[19] = {1LL, 10LL, 100LL, 1000LL, 10000LL, 100000LL, 1000000LL, 10000000LL,
+                                     100000000LL, 1000000000LL, 10000000000LL, 100000000000LL, 1000000000000LL,
+                                     10000000000000LL, 100000000000000LL, 1000000000000000LL,
+                                     10000000000000000LL, 100000000000000000LL, 1000000000000000000LL};
+
+enum class NumStatus : std::uint8_t { Ok, Bad, Range };
+
+NumStatus to_q16(Slice s, fx::Q16_16& out) noexcept {
+  std::int64_t m = 0;
+  unsigned f = 0U;
+  if (!has_digit(s) || !parse_decimal(s, m, f)) {
+    return NumStatus::Bad;
+  }
+  if (f > 9U) {
+    // Round to 9 decimals first (1e-9 is far below the Q16.16 step of 1.5e-5).
+    m = fx::detail::round_div(m, kPow10[f - 9U]);
+    f = 9U;
+  }
+  // |m| / 10^f must be below 32768: then |m| * 2^16 < 2^15 * 10^9 * 2^16 < 2^61.
+  const std::int64_t lim = 32768LL * kPow10[f];
+  if (m >= lim || m < -lim) {
+    return NumStatus::Range;
+  }
+  const std::int64_t raw = fx::detail::round_div(m * 65536LL, kPow10[f]);
+  if (raw > std::numeric_limits<std::int32_t>::max() || raw < std::numeric_limits<std::int32_t>::min()) {
+    return NumStatus::Range;
+  }
+  out = fx::Q16_16::from_raw(static_cast<std::int32_t>(raw));
+  return NumStatus::Ok;
+}
+
+NumStatus to_f64(Slice s, double& out) noexcept {
+  std::int64_t m = 0;
+  unsigned f = 0U;
+  if (!has_digit(s) || !parse_decimal(s, m, f) || f > 18U) {
+    return NumStatus::Bad;
+  }
+  if (m > (std::int64_t{1} << 53) || m < -(std::int64_t{1} << 53)) {
+    return NumStatus::Bad;  // not exactly representable: refuse rather than round silently
+  }
+  // Both operands are exact doubles, so the quotient is correctly rounded.
+  out = static_cast<double>(m) / static_cast<double>(kPow10[f]);
+  return NumStatus::Ok;
+}
+
+NumStatus to_int(Slice s, std::int64_t lo, std::int64_t hi, std::int64_t& out) noexcept {
+  if (!parse_int(s, out)) {
+    return NumStatus::Bad;
+  }
+  return (out < lo || out > hi) ? NumStatus::Range : NumStatus::Ok;
+}
+
+template <std::size_t N>
+bool to_str(Slice s, char (&dst)[N]) noexcept {
+  s = trim(s);
+  if (s.n >= 2U && s.p[0] == '"' && s.p[s.n - 1U] == '"') {
+    ++s.p;
+    s.n -= 2U;
+  }
+  if (s.n == 0U || s.n >= N) {
+    return false;
+  }
+  for (std::size_t i = 0U; i < s.n; ++i) {
+    dst[i] = s.p[i];
+  }
+  dst[s.n] = '\0';
+  return true;
+}
+
+// ---- the parser ----
+
+class Parser {
+ public:
+  Parser(BoardConfig& cfg, ConfigResult& res) noexcept : cfg_(cfg), res_(res) {}
+
+  void error(std::uint32_t line, ConfigErrorKind kind, Slice key, const char* msg) noexcept {
+    if (res_.error_count >= kMaxErrors) {
+      ++res_.errors_dropped;
+      return;
+    }
+    ConfigError& e = res_.errors[res_.error_count];
+    ++res_.error_count;
+    e.line = line;
+    e.kind = kind;
+    copy_key(e.key, key);
+    e.message = msg;
+  }
+  void error_z(ConfigErrorKind kind, const char* prefix, const char* field, const char* msg) noexcept {
+    if (res_.error_count >= kMaxErrors) {
+      ++res_.errors_dropped;
+      return;
+    }
+    ConfigError& e = res_.errors[res_.error_count];
+    ++res_.error_count;
+    e.line = 0U;
+    e.kind = kind;
+    copy_z(e.key, prefix, field);
+    e.message = msg;
+  }
+
+  void line(std::uint32_t no, Slice text) noexcept {
+    text = trim(text);
+    if (text.n == 0U || text.p[0] == '#') {
+      return;
+    }
+    std::size_t eq = text.n;
+    for (std::size_t i = 0U; i < text.n; ++i) {
+      if (text.p[i] == '=') {
+        eq = i;
+        break;
+      }
+    }
+    if (eq == text.n) {
+      error(no, ConfigErrorKind::BadSyntax, text, "expected `key = value`");
+      return;
+    }
+    const Slice key = trim(Slice{text.p, eq});
+    Slice value = trim(Slice{text.p + eq + 1U, text.n - eq - 1U});
+    // Strip a trailing comment.
+    for (std::size_t i = 0U; i < value.n; ++i) {
+      if (value.p[i] == '#') {
+        value = trim(Slice{value.p, i});
+        break;
+      }
+    }
+    std::size_t k = kKeyCount;
+    for (std::size_t i = 0U; i < kKeyCount; ++i) {
+      if (equals(key, kKeys[i].name)) {
+        k = i;
+        break;
+      }
+    }
+    if (k == kKeyCount) {
+      error(no, ConfigErrorKind::UnknownKey, key, "unknown key");
+      return;
+    }
+    if (seen_[k]) {
+      error(no, ConfigErrorKind::DuplicateKey, key, "key given twice");
+      return;
+    }
+    seen_[k] = true;
+    if (value.n == 0U) {
+      error(no, ConfigErrorKind::BadSyntax, key, "empty value");
+      return;
+    }
+    apply(static_cast<Key>(k), no, key, value);
+  }
+
+  void finish() noexcept {
+    for (std::size_t i = 0U; i < kKeyCount; ++i) {
+      if (kKeys[i].required && !seen_[i]) {
+        error_z(ConfigErrorKind::MissingKey, kKeys[i].name, nullptr, "required key missing");
+      }
+    }
+    if (res_.error_count != 0U) {
+      return;
+    }
+    const char* field = nullptr;
+    if (!can::validate(cfg_.can.guidance, &field)) {
+      error_z(ConfigErrorKind::Invalid, "can.", field, "CAN guidance settings inconsistent");
+    }
+    if (!can::validate(cfg_.can.drawbar, &field)) {
+      error_z(ConfigErrorKind::Invalid, "drawbar_actuator.", field, "actuator settings inconsistent");
+    }
+    if (!can::validate(cfg_.can.pedal, &field)) {
+      error_z(ConfigErrorKind::Invalid, "pedal_actuator.", field, "actuator settings inconsistent");
+    }
+    if (cfg_.can.drawbar.can_id == cfg_.can.pedal.can_id) {
+      error_z(ConfigErrorKind::Invalid, "pedal_actuator.can_id", nullptr, "same identifier as the drawbar actuator");
+    }
+    const sensors::CalCheck p = sensors::check_ranges(cfg_.calibration.pot);
+    if (!p.ok()) {
+      error_z(ConfigErrorKind::Invalid, p.field, nullptr, "calibration value out of range");
+    }
+    const sensors::CalCheck d = sensors::check_ranges(cfg_.calibration.drawbar);
+    if (!d.ok()) {
+      error_z(ConfigErrorKind::Invalid, d.field, nullptr, "calibration value out of range");
+    }
+    if (sensors::compute_crc(cfg_.calibration) != file_crc_) {
+      error_z(ConfigErrorKind::CrcMismatch, "calibration.crc32", nullptr,
+              "does not match the calibration fields (recommission or fix the edit)");
+    }
+    cfg_.calibration.crc32 = file_crc_;
+  }
+
+ private:
+  void num_error(NumStatus st, std::uint32_t no, Slice key) noexcept {
+    if (st == NumStatus::Range) {
+      error(no, ConfigErrorKind::OutOfRange, key, "value out of range");
+    } else {
+      error(no, ConfigErrorKind::BadNumber, key, "not a valid number");
+    }
+  }
+
+  template <typename T>
+  void set_int(T& dst, Slice v, std::int64_t lo, std::int64_t hi, std::uint32_t no, Slice key) noexcept {
+    std::int64_t x = 0;
+    const NumStatus st = to_int(v, lo, hi, x);
+    if (st != NumStatus::Ok) {
+      num_error(st, no, key);
+      return;
+    }
+    dst = static_cast<T>(x);
+  }
+
+  void set_q16(fx::Q16_16& dst, Slice v, std::uint32_t no, Slice key) noexcept {
+    const NumStatus st = to_q16(v, dst);
+    if (st != NumStatus::Ok) {
+      num_error(st, no, key);
+    }
+  }
+
+  void set_f64(double& dst, Slice v, double lo, double hi, std::uint32_t no, Slice key) noexcept {
+    double x = 0.0;
+    NumStatus st = to_f64(v, x);
+    if (st == NumStatus::Ok && (x < lo || x > hi)) {
+      st = NumStatus::Range;
+    }
+    if (st != NumStatus::Ok) {
+      num_error(st, no, key);
+      return;
+    }
+    dst = x;
+  }
+
+  template <std::size_t N>
+  void set_str(char (&dst)[N], Slice v, std::uint32_t no, Slice key) noexcept {
+    if (!to_str(v, dst)) {
+      error(no, ConfigErrorKind::TooLong, key, "string empty or too long for its buffer");
+    }
+  }
+
+  void set_bool(bool& dst, Slice v, std::uint32_t no, Slice key) noexcept {
+    if (equals(v, "true") || equals(v, "yes") || equals(v, "1")) {
+      dst = true;
+    } else if (equals(v, "false") || equals(v, "no") || equals(v, "0")) {
+      dst = false;
+    } else {
+      error(no, ConfigErrorKind::BadNumber, key, "expected true or false");
+    }
+  }
+
+  /// "counts:deg, counts:deg, ..." (2..9 points)
+  void set_table(Slice v, std::uint32_t no, Slice key) noexcept {
+    sensors::PotCalibration& p = cfg_.calibration.pot;
+    std::size_t n = 0U;
+    std::size_t start = 0U;
+    for (std::size_t i = 0U; i <= v.n; ++i) {
+      if (i < v.n && v.p[i] != ',') {
+        continue;
+      }
+      const Slice item = trim(Slice{v.p + start, i - start});
+      start = i + 1U;
+      if (n >= sensors::kMaxCalPoints) {
+        error(no, ConfigErrorKind::OutOfRange, key, "more than 9 table points");
+        return;
+      }
+      std::size_t colon = item.n;
+      for (std::size_t j = 0U; j < item.n; ++j) {
+        if (item.p[j] == ':') {
+          colon = j;
+          break;
+        }
+      }
+      std::int64_t counts = 0;
+      fx::Q16_16 deg{};
+      if (colon == item.n || to_int(Slice{item.p, colon}, 0, 65535, counts) != NumStatus::Ok ||
+          to_q16(Slice{item.p + colon + 1U, item.n - colon - 1U}, deg) != NumStatus::Ok) {
+        error(no, ConfigErrorKind::BadNumber, key, "table items are counts:degrees");
+        return;
+      }
+      p.table[n].counts = static_cast<std::int32_t>(counts);
+      p.table[n].angle_deg = deg;
+      ++n;
+    }
+    p.table_points = static_cast<std::uint8_t>(n);
+  }
+
+  void apply(Key k, std::uint32_t no, Slice key, Slice v) noexcept {
+    sensors::PotCalibration& pot = cfg_.calibration.pot;
+    sensors::InductiveCalibration& bar = cfg_.calibration.drawbar;
+    can::GuidanceLinkConfig& g = cfg_.can.guidance;
+    can::ActuatorConfig& da = cfg_.can.drawbar;
+    can::ActuatorConfig& pa = cfg_.can.pedal;
+    constexpr std::int64_t kU32 = 0xFFFFFFFFLL;
+    constexpr std::int64_t kI32 = 0x7FFFFFFFLL;
+    switch (k) {
+      case Key::CalCrc: set_int(file_crc_, v, 0, kU32, no, key); break;
+      case Key::PotFullScale: set_int(pot.adc_full_scale, v, 1, 65535, no, key); break;
+      case Key::PotOpenBelow: set_int(pot.open_circuit_below, v, 0, 65535, no, key); break;
+      case Key::PotShortAbove: set_int(pot.short_circuit_above, v, 0, 65535, no, key); break;
+      case Key::PotOffset: set_int(pot.offset_counts, v, 0, 65535, no, key); break;
+      case Key::PotGain: set_q16(pot.gain_deg_per_count, v, no, key); break;
+      case Key::PotTable: set_table(v, no, key); break;
+      case Key::PotMaxAngle: set_q16(pot.max_abs_angle_deg, v, no, key); break;
+      case Key::PotRecovery: set_int(pot.recovery_samples, v, 1, 100, no, key); break;
+      case Key::BarFullScale: set_int(bar.adc_full_scale, v, 1, 65535, no, key); break;
+      case Key::BarMinValid: set_int(bar.min_valid_counts, v, 0, 65535, no, key); break;
+      case Key::BarMaxValid: set_int(bar.max_valid_counts, v, 0, 65535, no, key); break;
+      case Key::BarZero: set_int(bar.zero_counts, v, 0, 65535, no, key); break;
+      case Key::BarGain: set_q16(bar.gain_deg_per_count, v, no, key); break;
+      case Key::BarMaxAngle: set_q16(bar.max_abs_angle_deg, v, no, key); break;
+      case Key::BarStuckBand: set_int(bar.stuck_band_counts, v, 0, 1000, no, key); break;
+      case Key::BarStuckSamples: set_int(bar.stuck_samples, v, 2, 65535, no, key); break;
+      case Key::BarRecovery: set_int(bar.recovery_samples, v, 1, 100, no, key); break;
+      case Key::CanInterface: set_str(cfg_.can_interface, v, no, key); break;
+      case Key::CanOwn: set_int(g.own_address, v, 0, 253, no, key); break;
+      case Key::CanValve: set_int(g.valve_address, v, 0, 253, no, key); break;
+      case Key::CanPeriod: set_int(g.command_period_us, v, 1000, 100000, no, key); break;
+      case Key::CanInfoTimeout: set_int(g.info_timeout_us, v, 1000, 5000000, no, key); break;
+      case Key::CanTxFault: set_int(g.tx_fault_after, v, 1, 1000, no, key); break;
+      case Key::DaId: set_int(da.can_id, v, 0, 0x1FFFFFFF, no, key); break;
+      case Key::DaMin: set_q16(da.min_command, v, no, key); break;
+      case Key::DaMax: set_q16(da.max_command, v, no, key); break;
+      case Key::DaRawPerUnit: set_q16(da.raw_per_unit, v, no, key); break;
+      case Key::DaRawOffset: set_int(da.raw_offset, v, -32768, 32767, no, key); break;
+      case Key::DaPeriod: set_int(da.period_us, v, 1000, 1000000, no, key); break;
+      case Key::PaId: set_int(pa.can_id, v, 0, 0x1FFFFFFF, no, key); break;
+      case Key::PaMin: set_q16(pa.min_command, v, no, key); break;
+      case Key::PaMax: set_q16(pa.max_command, v, no, key); break;
+      case Key::PaRawPerUnit: set_q16(pa.raw_per_unit, v, no, key); break;
+      case Key::PaRawOffset: set_int(pa.raw_offset, v, -32768, 32767, no, key); break;
+      case Key::PaPeriod: set_int(pa.period_us, v, 1000, 1000000, no, key); break;
+      case Key::GnssDevice: set_str(cfg_.gnss_device, v, no, key); break;
+      case Key::GnssBaud: {
+        std::int64_t b = 0;
+        const NumStatus st = to_int(v, 1, kI32, b);
+        const bool known = b == 4800 || b == 9600 || b == 19200 || b == 38400 || b == 57600 || b == 115200 ||
+                           b == 230400 || b == 460800 || b == 921600;
+        if (st != NumStatus::Ok || !known) {
+          num_error(st == NumStatus::Ok ? NumStatus::Range : st, no, key);
+        } else {
+          cfg_.gnss_baud = static_cast<std::uint32_t>(b);
+        }
+        break;
+      }
+      case Key::AdcPotPath: set_str(cfg_.adc_pot_path, v, no, key); break;
+      case Key::AdcBarPath: set_str(cfg_.adc_drawbar_path, v, no, key); break;
+      case Key::OriginLat: set_f64(cfg_.origin.lat_deg, v, -90.0, 90.0, no, key); break;
+      case Key::OriginLon: set_f64(cfg_.origin.lon_deg, v, -180.0, 180.0, no, key); break;
+      case Key::OriginHeight: set_f64(cfg_.origin.height_m, v, -1000.0, 10000.0, no, key); break;
+      case Key::PathFile: set_str(cfg_.path_file, v, no, key); break;
+      case Key::RtTick: set_int(cfg_.tick_period_us, v, 1000, 100000, no, key); break;
+      case Key::RtPriority: set_int(cfg_.rt_priority, v, 0, 99, no, key); break;
+      case Key::RtLock: set_bool(cfg_.lock_memory, v, no, key); break;
+      case Key::Count:
+      default:
+        break;
+    }
+  }
+
+  BoardConfig& cfg_;
+  ConfigResult& res_;
+  bool seen_[kKeyCount]{};
+  std::uint32_t file_crc_ = 0U;
+};
+
+}  // namespace
+
+ConfigResult parse_board_config(const char* text, std::size_t len, BoardConfig& out) noexcept {
+  ConfigResult res{};
+  out = BoardConfig{};
+  Parser p(out, res);
+  if (text == nullptr || len > kMaxConfigBytes) {
+    p.error(0U, ConfigErrorKind::TooLong, Slice{"<file>", 6U}, "configuration file too large or missing");
+    return res;
+  }
+  std::uint32_t line_no = 1U;
+  std::size_t start = 0U;
+  for (std::size_t i = 0U; i <= len && i <= kMaxConfigBytes; ++i) {
+    if (i < len && text[i] != '\n') {
+      continue;
+    }
+    const std::size_t n = i - start;
+    if (n >= kMaxLine) {
+      p.error(line_no, ConfigErrorKind::TooLong, Slice{"<line>", 6U}, "line longer than 255 characters");
+    } else {
+      p.line(line_no, Slice{text + start, n});
+    }
+    start = i + 1U;
+    ++line_no;
+  }
+  p.finish();
+  return res;
+}
+
+std::uint32_t calibration_crc(const BoardConfig& cfg) noexcept { return sensors::compute_crc(cfg.calibration); }
+
+const char* to_string(ConfigErrorKind k) noexcept {
+  switch (k) {
+    case ConfigErrorKind::UnknownKey: return "unknown key";
+    case ConfigErrorKind::DuplicateKey: return "duplicate key";
+    case ConfigErrorKind::MissingKey: return "missing key";
+    case ConfigErrorKind::BadSyntax: return "syntax error";
+    case ConfigErrorKind::BadNumber: return "bad number";
+    case ConfigErrorKind::OutOfRange: return "out of range";
+    case ConfigErrorKind::TooLong: return "too long";
+    case ConfigErrorKind::Invalid: return "invalid";
+    case ConfigErrorKind::CrcMismatch: return "CRC mismatch";
+    default: return "error";
+  }
+}
+
+}  // namespace tt::drivers::config

@@ -1,0 +1,175 @@
+#include "drivers/config/board_config.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace c = tt::drivers::config;
+using tt::fx::Q16_16;
+
+namespace {
+
+std::string example() {
+  std::ifstream f(TT_EXAMPLE_CONFIG);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+/// Replace the value of `key` in the example (the whole line).
+std::string with(std::string text, const std::string& key, const std::string& line) {
+  const std::size_t at = text.find("\n" + key);
+  if (at == std::string::npos) {
+    return text + "\n" + line + "\n";
+  }
+  const std::size_t end = text.find('\n', at + 1U);
+  return text.replace(at + 1U, end - at - 1U, line);
+}
+
+c::ConfigResult parse(const std::string& s, c::BoardConfig& cfg) { return c::parse_board_config(s.data(), s.size(), cfg); }
+
+bool has_error(const c::ConfigResult& r, c::ConfigErrorKind kind, const char* key) {
+  for (std::size_t i = 0U; i < r.error_count; ++i) {
+    if (r.errors[i].kind == kind && std::strcmp(r.errors[i].key, key) == 0) {
+      return true;
+    }
+  }
+  return false;
+}
+
+std::string dump(const c::ConfigResult& r) {
+  std::string s;
+  for (std::size_t i = 0U; i < r.error_count; ++i) {
+    s += std::to_string(r.errors[i].line) + " " + r.errors[i].key + ": " + r.errors[i].message + "\n";
+  }
+  return s;
+}
+
+}  // namespace
+
+TEST(BoardConfig, ExampleFileIsValid) {
+  static c::BoardConfig cfg;
+  const std::string text = example();
+  ASSERT_FALSE(text.empty());
+  const c::ConfigResult r = parse(text, cfg);
+  ASSERT_TRUE(r.ok()) << dump(r);
+  EXPECT_EQ(cfg.calibration.pot.offset_counts, 2048);
+  EXPECT_EQ(cfg.calibration.pot.gain_deg_per_count, Q16_16::from_raw(1600));  // 0.0244140625 exactly
+  EXPECT_EQ(cfg.calibration.drawbar.stuck_samples, 50U);
+  EXPECT_TRUE(tt::drivers::sensors::validate(cfg.calibration).ok());
+  EXPECT_STREQ(cfg.can_interface, "can0");
+  EXPECT_EQ(cfg.can.guidance.own_address, 0x2CU);
+  EXPECT_EQ(cfg.can.guidance.valve_address, 0x13U);
+  EXPECT_EQ(cfg.can.drawbar.can_id, 0x0CFF102CU);
+  EXPECT_EQ(cfg.can.pedal.max_command, Q16_16::from_int(100));
+  EXPECT_STREQ(cfg.gnss_device, "/dev/ttyS1");
+  EXPECT_EQ(cfg.gnss_baud, 115200U);
+  EXPECT_DOUBLE_EQ(cfg.origin.lat_deg, 50.8632812);  // float64, correctly rounded
+  EXPECT_DOUBLE_EQ(cfg.origin.lon_deg, 4.6836211);
+  EXPECT_STREQ(cfg.path_file, "/etc/tt-steering/path.csv");
+  EXPECT_EQ(cfg.tick_period_us, 10000U);
+  EXPECT_TRUE(cfg.lock_memory);
+}
+
+TEST(BoardConfig, EachBadFieldGetsItsOwnError) {
+  static c::BoardConfig cfg;
+  std::string t = example();
+  t = with(t, "can.own_address", "can.own_address = 0x2G");
+  t = with(t, "gnss.baud", "gnss.baud = 12345");
+  t = with(t, "origin.lat_deg", "origin.lat_deg = 91.5");
+  t = with(t, "rt.priority", "rt.priority = 120");
+  t = with(t, "path.file", "path.file = " + std::string(200, 'x'));
+  t += "bogus.key = 1\n";
+  t += "gnss.device = /dev/ttyS2\n";  // duplicate
+  t += "this line has no equals sign\n";
+  const c::ConfigResult r = parse(t, cfg);
+  EXPECT_FALSE(r.ok());
+  EXPECT_TRUE(has_error(r, c::ConfigErrorKind::BadNumber, "can.own_address")) << dump(r);
+  EXPECT_TRUE(has_error(r, c::ConfigErrorKind::OutOfRange, "gnss.baud")) << dump(r);
+  EXPECT_TRUE(has_error(r, c::ConfigErrorKind::OutOfRange, "origin.lat_deg")) << dump(r);
+  EXPECT_TRUE(has_error(r, c::ConfigErrorKind::OutOfRange, "rt.priority")) << dump(r);
+  EXPECT_TRUE(has_error(r, c::ConfigErrorKind::TooLong, "path.file")) << dump(r);
+  EXPECT_TRUE(has_error(r, c::ConfigErrorKind::UnknownKey, "bogus.key")) << dump(r);
+  EXPECT_TRUE(has_error(r, c::ConfigErrorKind::DuplicateKey, "gnss.device")) << dump(r);
+  EXPECT_TRUE(has_error(r, c::ConfigErrorKind::BadSyntax, "this line has no equals sign")) << dump(r);
+  EXPECT_EQ(r.error_count, 8U) << dump(r);
+  for (std::size_t i = 0U; i < r.error_count; ++i) {
+    EXPECT_GT(r.errors[i].line, 0U) << r.errors[i].key;  // every one points at its line
+  }
+}
+
+TEST(BoardConfig, MissingRequiredKeys) {
+  static c::BoardConfig cfg;
+  std::string t = example();
+  t = with(t, "can.valve_address", "# removed");
+  t = with(t, "origin.lon_deg", "# removed");
+  const c::ConfigResult r = parse(t, cfg);
+  EXPECT_TRUE(has_error(r, c::ConfigErrorKind::MissingKey, "can.valve_address")) << dump(r);
+  EXPECT_TRUE(has_error(r, c::ConfigErrorKind::MissingKey, "origin.lon_deg")) << dump(r);
+  EXPECT_EQ(r.error_count, 2U);
+}
+
+TEST(BoardConfig, CalibrationEditWithoutNewCrcIsRejected) {
+  static c::BoardConfig cfg;
+  const std::string t = with(example(), "pot.offset_counts", "pot.offset_counts = 2050");
+  const c::ConfigResult r = parse(t, cfg);
+  EXPECT_TRUE(has_error(r, c::ConfigErrorKind::CrcMismatch, "calibration.crc32")) << dump(r);
+  EXPECT_EQ(r.error_count, 1U);
+  // With the CRC the commissioning tool prints, it is accepted.
+  char line[64];
+  std::snprintf(line, sizeof line, "calibration.crc32 = 0x%08X", c::calibration_crc(cfg));
+  const c::ConfigResult r2 = parse(with(t, "calibration.crc32", line), cfg);
+  EXPECT_TRUE(r2.ok()) << dump(r2);
+}
+
+TEST(BoardConfig, CrossFieldChecks) {
+  static c::BoardConfig cfg;
+  std::string t = with(example(), "can.valve_address", "can.valve_address = 0x2C");  // same as ours
+  t = with(t, "pedal_actuator.can_id", "pedal_actuator.can_id = 0x0CFF102C");    // same as drawbar
+  t = with(t, "drawbar.zero_counts", "drawbar.zero_counts = 100");               // outside valid window
+  const c::ConfigResult r = parse(t, cfg);
+  EXPECT_TRUE(has_error(r, c::ConfigErrorKind::Invalid, "can.valve_address")) << dump(r);
+  EXPECT_TRUE(has_error(r, c::ConfigErrorKind::Invalid, "pedal_actuator.can_id")) << dump(r);
+  EXPECT_TRUE(has_error(r, c::ConfigErrorKind::Invalid, "drawbar.zero_counts")) << dump(r);
+}
+
+TEST(BoardConfig, PotTableAndNumberForms) {
+  static c::BoardConfig cfg;
+  std::string t = with(example(), "# pot.table", "pot.table = 410:-40, 1229:-20.5, 2048:0, 2867:20.25, 3686:40  # 5 points");
+  t = with(t, "drawbar_actuator.raw_offset", "drawbar_actuator.raw_offset = -0x10");
+  t = with(t, "rt.lock_memory", "rt.lock_memory = no");
+  const c::ConfigResult r0 = parse(t, cfg);
+  EXPECT_TRUE(has_error(r0, c::ConfigErrorKind::CrcMismatch, "calibration.crc32")) << dump(r0);
+  char line[64];
+  std::snprintf(line, sizeof line, "calibration.crc32 = 0x%08X", c::calibration_crc(cfg));
+  const c::ConfigResult r = parse(with(t, "calibration.crc32", line), cfg);
+  ASSERT_TRUE(r.ok()) << dump(r);
+  EXPECT_EQ(cfg.calibration.pot.table_points, 5U);
+  EXPECT_EQ(cfg.calibration.pot.table[1].counts, 1229);
+  EXPECT_EQ(cfg.calibration.pot.table[1].angle_deg, Q16_16::from_double(-20.5));
+  EXPECT_EQ(cfg.calibration.pot.table[3].angle_deg, Q16_16::from_double(20.25));
+  EXPECT_EQ(cfg.can.drawbar.raw_offset, -16);
+  EXPECT_FALSE(cfg.lock_memory);
+  const c::ConfigResult bad = parse(with(example(), "# pot.table", "pot.table = 410;-40, 2048:0"), cfg);
+  EXPECT_TRUE(has_error(bad, c::ConfigErrorKind::BadNumber, "pot.table")) << dump(bad);
+}
+
+TEST(BoardConfig, GarbageInputIsBounded) {
+  static c::BoardConfig cfg;
+  std::string junk(300, '=');  // an over-long line
+  junk += "\n\x01\x02 = \xff\n=\n = = =\n";
+  const c::ConfigResult r = parse(junk, cfg);
+  EXPECT_FALSE(r.ok());
+  EXPECT_EQ(r.errors[0].kind, c::ConfigErrorKind::TooLong);
+  std::string many;
+  for (int i = 0; i < 40; ++i) {
+    many += "unknown" + std::to_string(i) + " = 1\n";
+  }
+  const c::ConfigResult r2 = parse(many, cfg);
+  EXPECT_EQ(r2.error_count, c::kMaxErrors);
+  EXPECT_GT(r2.errors_dropped, 0U);
+  EXPECT_EQ(c::parse_board_config(nullptr, 0U, cfg).error_count, 1U);
+}
