@@ -1,0 +1,176 @@
+// tt::fw::App - the whole steering firmware as one statically allocatable object.
+//
+// Use (board main loop, simulator, host tests):
+//
+//   static tt::fw::App app;                                  // ~0.5 MB, no heap, no threads
+//   tt::fw::AppConfig cfg = tt::fw::default_config();        // or filled from a config file
+//   if (app.init(cfg, tt::board::cycle_clock()) != tt::fw::InitStatus::kOk) { ... }
+//   every 10 ms:  app.tick(now_us, inputs, outputs);         // 100 Hz base tick
+//
+// Inputs (SensorInputs, firmware/messages.hpp): the drivers' latest samples in SI units with
+// their sample times (GNSS fix with seq, steering angles, speed and pedal, CAN health, the
+// operator panel levels, raw counts for the log). Outputs (ActuatorOutputs): valve commands
+// normalised to [-1, 1] in Q16.16, plus the safe-stop and autonomy flags.
+//
+// Operator: engage / disengage / reset are rising edges of the levels in SensorInputs::op;
+// stop is a level. Engage is accepted in STANDBY only when ready() (RTK fix fresh, estimator
+// converged, sensors in range, CAN alive, nothing latched). reset clears latched faults in
+// SAFE_STOP when their conditions have gone.
+//
+// Read access: mode(), telemetry() (faults, estimate, references, commands, solver status and
+// timings, measurement-to-command delay, slips), task_stats(i) per scheduler task, recorder()
+// (the flight recorder; export_to() gives the binary that tools/recorder_decode turns into CSV).
+//
+// Solvers: init(cfg, clock) binds the built-in NMHE/CeNMPC adapters (solver_adapters.hpp);
+// init(cfg, clock, est, ctrl) binds caller-provided IEstimator / IController implementations
+// (test doubles, alternative solvers). Objects passed in must outlive the App.
+//
+// Schedule (kTaskTable in app.cpp, 100 Hz base tick, hyper-period 20 ticks = 200 ms):
+//   sense      /1  ph 0   validate and store the newest samples, sensor faults
+//   supervise  /1  ph 0   mode state machine
+//   est_fb     /20 ph 0   snapshot, NMHE feedback, references, CeNMPC feedback, publish refs
+//   steer      /1  ph 0   fixed-point PI loops for delta_t and delta_i
+//   speed      /1  ph 0   fixed-point PID cascade speed -> pedal -> valve
+//   record     /20 ph 0   one flight-recorder record per 5 Hz cycle
+//   mhe_prep   /20 ph 10  NMHE preparation (sliced: half a cycle ahead of its feedback)
+//   nmpc_prep  /20 ph 15  CeNMPC preparation
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "base/perf_counter.hpp"
+#include "firmware/config.hpp"
+#include "firmware/control/pid_fx.hpp"
+#include "firmware/est_ctrl.hpp"
+#include "firmware/guidance/path.hpp"
+#include "firmware/messages.hpp"
+#include "firmware/recorder.hpp"
+#include "firmware/scheduler.hpp"
+#include "firmware/supervisor.hpp"
+
+namespace tt::fw {
+
+enum class InitStatus : std::uint8_t {
+  kOk = 0,
+  kBadPath,        ///< path empty or malformed
+  kBadLoopGains,   ///< a PID configuration was rejected
+  kBadConfig,      ///< other configuration value out of range
+  kNoSolvers,      ///< no estimator/controller available
+};
+const char* to_string(InitStatus s) noexcept;
+
+/// Counted sensor faults (samples rejected by the sense task).
+struct SensorFaultCounters {
+  std::uint32_t steer = 0U;
+  std::uint32_t joint = 0U;
+  std::uint32_t hitch = 0U;
+  std::uint32_t speed = 0U;
+  std::uint32_t gnss = 0U;
+};
+
+/// Everything a status display or the simulator reads.
+struct Telemetry {
+  std::uint64_t now_us = 0U;
+  std::uint64_t tick = 0U;
+  Mode mode = Mode::kInit;
+  Event last_event = Event::kNone;
+  FaultSet faults_active = 0U;
+  FaultSet faults_latched = 0U;
+  bool ready = false;
+  EstCtrlOutput est_ctrl{};          ///< last 5 Hz cycle: estimate, references, commands, status, timings
+  LowLevelMsg low{};                 ///< last 100 Hz loop state
+  SteeringRefMsg applied_ref{};      ///< reference the loops track right now
+  perf::Stats delay_us{};            ///< measurement sample -> first command using it [us]
+  std::uint32_t slips_total = 0U;
+  std::uint32_t missed_ticks = 0U;
+  std::uint32_t slip_warnings = 0U;
+  std::uint32_t overruns_in_window = 0U;
+  SensorFaultCounters sensor_faults{};
+  std::uint32_t solver_fallbacks = 0U;
+  std::uint32_t non_finite_replaced = 0U;
+};
+
+class App;
+using AppTask = TaskSpec<App>;
+inline constexpr std::size_t kTaskCount = 8U;
+extern const AppTask kTaskTable[kTaskCount];
+
+namespace detail {
+struct BuiltinSolvers;  // defined in app.cpp (owns the real NMHE / CeNMPC adapters)
+}
+
+class App {
+ public:
+  App() noexcept;
+  App(const App&) = delete;
+  App& operator=(const App&) = delete;
+
+  [[nodiscard]] InitStatus init(const AppConfig& cfg, const perf::CycleClock& clock) noexcept;
+  [[nodiscard]] InitStatus init(const AppConfig& cfg, const perf::CycleClock& clock, IEstimator& est,
+                                IController& ctrl) noexcept;
+
+  /// One 100 Hz base tick: runs the tasks due, writes the outputs.
+  void tick(std::uint64_t now_us, const SensorInputs& in, ActuatorOutputs& out) noexcept;
+
+  [[nodiscard]] Mode mode() const noexcept { return sup_.mode(); }
+  [[nodiscard]] const Telemetry& telemetry() const noexcept { return tel_; }
+  [[nodiscard]] const FlightRecorder& recorder() const noexcept { return rec_; }
+  [[nodiscard]] FlightRecorder& recorder() noexcept { return rec_; }
+  [[nodiscard]] const Supervisor& supervisor() const noexcept { return sup_; }
+  [[nodiscard]] const Path& path() const noexcept { return path_; }
+  [[nodiscard]] const AppConfig& config() const noexcept { return cfg_; }
+  [[nodiscard]] static constexpr std::size_t task_count() noexcept { return kTaskCount; }
+  [[nodiscard]] const TaskStats& task_stats(std::size_t i) const noexcept { return sched_.stats(i); }
+  [[nodiscard]] const AppTask& task_spec(std::size_t i) const noexcept { return sched_.spec(i); }
+  [[nodiscard]] const Scheduler<App, kTaskCount>& scheduler() const noexcept { return sched_; }
+
+  // Task bodies (entries of kTaskTable).
+  static void task_sense(App& a, std::uint64_t now_us) noexcept;
+  static void task_supervise(App& a, std::uint64_t now_us) noexcept;
+  static void task_est_fb(App& a, std::uint64_t now_us) noexcept;
+  static void task_steer(App& a, std::uint64_t now_us) noexcept;
+  static void task_speed(App& a, std::uint64_t now_us) noexcept;
+  static void task_record(App& a, std::uint64_t now_us) noexcept;
+  static void task_mhe_prep(App& a, std::uint64_t now_us) noexcept;
+  static void task_nmpc_prep(App& a, std::uint64_t now_us) noexcept;
+
+ private:
+  InitStatus init_common(const AppConfig& cfg, const perf::CycleClock& clock) noexcept;
+  [[nodiscard]] bool autonomous() const noexcept {
+    return sup_.mode() == Mode::kEngaged || sup_.mode() == Mode::kDegraded;
+  }
+  void on_mode_change(Mode from, Mode to) noexcept;
+  [[nodiscard]] std::uint64_t now_within_frame_us(std::uint64_t now_us) const noexcept;
+
+  AppConfig cfg_{};
+  perf::CycleClock clk_{};
+  Path path_{};
+  Supervisor sup_{};
+  EstCtrlTask est_ctrl_{};
+  PidFx steer_t_{};
+  PidFx steer_i_{};
+  SpeedCascade speed_{};
+  FlightRecorder rec_{};
+  Scheduler<App, kTaskCount> sched_;
+  Telemetry tel_{};
+
+  // Per-tick I/O (valid during tick()).
+  SensorInputs in_{};
+  ActuatorOutputs out_{};
+  OperatorInputs op_prev_{};
+  SensorSnapshot snap_{};
+  FaultSet sensor_faults_ = 0U;
+  std::uint64_t last_gnss_us_ = 0U;
+  bool gnss_seen_ = false;
+  bool rtk_fixed_ = false;
+  bool init_ok_ = false;
+  SteeringRefMsg ref_{};             ///< reference the loops track
+  std::uint32_t delay_pending_seq_ = 0U;
+  std::uint32_t slip_window_[8]{};   ///< slips per 1/8 of the overrun window (ring)
+  std::uint32_t slip_window_pos_ = 0U;
+  std::uint32_t slips_seen_ = 0U;
+  detail::BuiltinSolvers* builtin_ = nullptr;
+};
+
+}  // namespace tt::fw

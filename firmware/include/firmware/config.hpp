@@ -1,0 +1,53 @@
+// The firmware's whole configuration: one plain struct, const after init (Zephyr config/data
+// split). Defaults are the paper's values where it gives them; see docs/fw.md.
+#pragma once
+
+#include <cstdint>
+
+#include "firmware/control/pid_fx.hpp"
+#include "firmware/est_ctrl.hpp"
+#include "firmware/guidance/path.hpp"
+#include "firmware/guidance/reference.hpp"
+#include "firmware/messages.hpp"
+#include "firmware/supervisor.hpp"
+
+namespace tt::fw {
+
+/// Sensor plausibility limits (beyond these a sample is a counted sensor fault).
+struct SensorLimits {
+  Real delta_t_abs_max_rad = 0.70F;   ///< 40 deg: bound 35 deg plus margin
+  Real delta_i_abs_max_rad = 0.52F;   ///< 30 deg: bound 25 deg plus margin
+  Real beta_abs_max_rad = 1.40F;      ///< 80 deg
+  Real v_min_mps = -1.0F;
+  Real v_max_mps = 5.0F;
+  Real pos_abs_max_m = 5000.0F;       ///< local frame extent
+  std::uint64_t sample_stale_us = 50000U;  ///< 100 Hz sensor older than this = invalid
+};
+
+/// The 100 Hz loops (paper IV-A: PI on each steering actuator, PID cascade on speed).
+struct LoopConfig {
+  /// Tractor steering: input rad, output valve [-1, 1]. Deadband compensation off by default.
+  PidGains steer_t{2.5, 1.0, 0.0, -1.0, 1.0, 10.0, 0.0, 0.0};
+  /// Trailer joint: slower actuator.
+  PidGains steer_i{3.0, 1.0, 0.0, -1.0, 1.0, 10.0, 0.0, 0.0};
+  /// Outer speed loop: m/s -> pedal set-point [0, 1].
+  PidGains speed_outer{0.4, 0.2, 0.0, 0.0, 1.0, 1.0, 0.0, 0.0};
+  /// Inner pedal loop: pedal position -> valve [-1, 1].
+  PidGains pedal_inner{4.0, 1.0, 0.02, -1.0, 1.0, 20.0, 0.0, 0.0};
+};
+
+struct AppConfig {
+  VehicleGeometry vehicle{};
+  GuidanceConfig guidance{};
+  PathSpec path{};                    ///< must have count >= 1
+  LoopConfig loops{};
+  SensorLimits sensors{};
+  SupervisorConfig supervisor{};
+  EstCtrlConfig est_ctrl{};
+  std::uint32_t slip_warn_interval_ticks = 100U;  ///< at most one cycle-slip warning per second
+};
+
+/// A configuration with the reconstructed figure-8 course (c = 25 m, R = 10 m).
+AppConfig default_config() noexcept;
+
+}  // namespace tt::fw

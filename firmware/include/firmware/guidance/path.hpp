@@ -1,0 +1,111 @@
+// Path of straight lines and circular arcs, with exact closest point and signed cross-track
+// error per segment (PAPER-NOTES 18): projection on lines, |distance to centre - R| on arcs,
+// never against sampled vertices. A PathTracker remembers the matched segment and searches
+// only a bounded window around it, so the figure-8's crossing (where two straights overlap)
+// does not make the match jump.
+//
+// The path is given as a start pose plus a list of segments (length, signed curvature), so it
+// is G1-continuous by construction; headings are unwrapped (a figure 8 turns through about
+// +-230 deg, PAPER-NOTES 5).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "firmware/messages.hpp"
+
+namespace tt::fw {
+
+inline constexpr std::size_t kMaxSegments = 32U;
+
+/// One segment as configured: straight (curvature 0) or circular arc (curvature 1/R, > 0 left).
+struct SegmentSpec {
+  Real length_m = 0.0F;
+  Real curvature_1pm = 0.0F;
+};
+
+/// Path configuration (loaded from the configuration file by the host tools / board).
+struct PathSpec {
+  Real x0_m = 0.0F;                   ///< start point east [m]
+  Real y0_m = 0.0F;                   ///< start point north [m]
+  Real heading0_rad = 0.0F;           ///< start heading [rad]
+  std::uint32_t count = 0U;           ///< used entries of seg
+  SegmentSpec seg[kMaxSegments]{};
+};
+
+/// The paper's course reconstructed (PAPER-NOTES 17): two circles of radius r_m whose centres
+/// are 2 c_m apart, joined by two crossing tangents through the origin. 5 segments: half
+/// straight, left arc, full straight, right arc, half straight; about 171 m for c = 25, R = 10.
+PathSpec make_figure8(Real c_m, Real r_m) noexcept;
+
+/// A straight line of the given length from the origin along +x.
+PathSpec make_straight(Real length_m) noexcept;
+
+/// Closest point result.
+struct PathMatch {
+  std::uint16_t segment = 0U;
+  Real s_m = 0.0F;          ///< arc length along the whole path [m]
+  Real xte_m = 0.0F;        ///< signed cross-track error (> 0: point left of the path) [m]
+  Real dist_m = 0.0F;       ///< Euclidean distance to the closest point [m]
+  Real px_m = 0.0F;         ///< closest point
+  Real py_m = 0.0F;
+  Real heading_rad = 0.0F;  ///< path heading at the closest point (unwrapped)
+  Real curvature_1pm = 0.0F;
+};
+
+/// Path point at an arc length.
+struct PathPoint {
+  Real x_m = 0.0F;
+  Real y_m = 0.0F;
+  Real heading_rad = 0.0F;
+  Real curvature_1pm = 0.0F;
+  std::uint16_t segment = 0U;
+};
+
+enum class PathStatus : std::uint8_t { kOk = 0, kEmpty, kTooManySegments, kBadSegment };
+
+class Path {
+ public:
+  [[nodiscard]] PathStatus build(const PathSpec& spec) noexcept;
+  [[nodiscard]] std::size_t size() const noexcept { return n_; }
+  [[nodiscard]] Real length() const noexcept { return n_ == 0U ? 0.0F : s0_[n_ - 1U] + len_[n_ - 1U]; }
+  [[nodiscard]] bool valid() const noexcept { return n_ > 0U; }
+
+  /// Exact closest point of (x, y) on segment i.
+  [[nodiscard]] PathMatch match_segment(std::size_t i, Real x, Real y) const noexcept;
+  /// Closest point over all segments (acquisition).
+  [[nodiscard]] PathMatch match_global(Real x, Real y) const noexcept;
+  /// Point at arc length s (clamped to [0, length]; beyond the end the last segment extends
+  /// straight along its end tangent so references stay defined).
+  [[nodiscard]] PathPoint at(Real s) const noexcept;
+
+  [[nodiscard]] Real segment_start_s(std::size_t i) const noexcept { return s0_[i]; }
+  [[nodiscard]] Real segment_length(std::size_t i) const noexcept { return len_[i]; }
+  [[nodiscard]] Real segment_curvature(std::size_t i) const noexcept { return k_[i]; }
+
+ private:
+  std::size_t n_ = 0U;
+  Real x0_[kMaxSegments]{};
+  Real y0_[kMaxSegments]{};
+  Real h0_[kMaxSegments]{};   // unwrapped heading at the segment start
+  Real len_[kMaxSegments]{};
+  Real k_[kMaxSegments]{};
+  Real s0_[kMaxSegments]{};
+};
+
+/// Segment tracking: match within [current - 1, current + 2], never further back than one
+/// segment, and only to a later segment once the current one is passed. Acquires globally on
+/// the first call or after reset().
+class PathTracker {
+ public:
+  void reset() noexcept { acquired_ = false; }
+  PathMatch update(const Path& path, Real x, Real y) noexcept;
+  [[nodiscard]] bool acquired() const noexcept { return acquired_; }
+  [[nodiscard]] std::uint16_t segment() const noexcept { return seg_; }
+
+ private:
+  bool acquired_ = false;
+  std::uint16_t seg_ = 0U;
+};
+
+}  // namespace tt::fw

@@ -1,0 +1,91 @@
+// Reference generation for the CeNMPC: state references xref (kN + 1 nodes) and input
+// references uref (kN nodes), from the path and the current estimate. Two generators,
+// selectable by configuration:
+//
+//  kPaperLookahead (the paper's space-based scheme, Sec. IV-B, PAPER-NOTES 15): project the
+//    tractor's front-axle point on the path, add a look-ahead of 1.6 m scaled with speed
+//    (lookahead_m * v / lookahead_ref_speed), and hold that desired point over the whole
+//    horizon. The trailer gets the same rule applied to its own front point (RJ2, L_i ahead of
+//    its axle). Input references = the last measured steering angles (PAPER-NOTES 14).
+//
+//  kTimeConsistent (ours, PAPER-NOTES 16): project the tractor antenna (rear axle) and the
+//    trailer antenna on the path (each with its own segment tracker) and advance both along
+//    the path at the current speed, node j at s0 + lead + v Ts j; headings from the path;
+//    input references are the curvature feed-forward of the controller's own model:
+//    delta_t = atan(L_t kappa(s)) / kappa_slip and the steady-state delta_i that makes the
+//    trailer yaw rate match the path's (eq. 1 solved for eta delta_i + beta).
+#pragma once
+
+#include <cstdint>
+
+#include "firmware/guidance/path.hpp"
+#include "firmware/messages.hpp"
+
+namespace tt::fw {
+
+enum class RefGenerator : std::uint8_t { kPaperLookahead = 0, kTimeConsistent = 1 };
+
+struct GuidanceConfig {
+  RefGenerator generator = RefGenerator::kTimeConsistent;
+  Real lookahead_m = 1.6F;            ///< paper: desired point this far ahead of the front axle
+  Real lookahead_ref_speed_mps = 1.0F;  ///< speed at which lookahead_m applies (scaled with v)
+  Real lead_m = 0.0F;                 ///< time-consistent: extra lead of node 0 [m]
+  Real min_speed_mps = 0.3F;          ///< speed used for advancing references when slower
+  Real cruise_speed_mps = 1.0F;       ///< speed set-point while engaged [m/s]
+  Real degraded_speed_mps = 0.5F;     ///< speed set-point while degraded [m/s]
+  Real stop_before_end_m = 0.5F;      ///< end-of-path detection margin [m]
+};
+
+/// Controller-model geometry needed for the feed-forward and the look-ahead points.
+struct VehicleGeometry {
+  Real L_t_m = 1.4F;                  ///< tractor wheelbase [m]
+  Real L_i_m = 1.3F;                  ///< RJ2 to trailer axle [m]
+  Real l_m = 1.1F;                    ///< RJ1 to RJ2 [m]
+  Real l_sign = 1.0F;                 ///< sign of the l-term in eq. (1) (+1 as printed, PAPER-NOTES 1)
+  Real delta_t_max_rad = 0.6108652F;  ///< 35 deg
+  Real delta_i_max_rad = 0.4363323F;  ///< 25 deg
+};
+
+struct ReferenceInput {
+  std::uint64_t t_us = 0U;
+  EstimateMsg est{};
+  Real delta_t_meas_rad = 0.0F;
+  Real delta_i_meas_rad = 0.0F;
+};
+
+class ReferenceGenerator {
+ public:
+  void configure(const GuidanceConfig& g, const VehicleGeometry& v) noexcept {
+    cfg_ = g;
+    geo_ = v;
+    reset();
+  }
+  void reset() noexcept {
+    trk_t_.reset();
+    trk_i_.reset();
+    trk_front_t_.reset();
+    trk_front_i_.reset();
+  }
+  /// Fill out (xref, uref, projections, cross-track errors). Outputs are finite for finite
+  /// inputs; the caller checks the estimate beforehand.
+  void generate(const Path& path, const ReferenceInput& in, ReferenceMsg& out) noexcept;
+
+  [[nodiscard]] const GuidanceConfig& config() const noexcept { return cfg_; }
+
+  /// Curvature feed-forward of the controller model (public for the tests).
+  [[nodiscard]] Real feedforward_delta_t(Real curvature, Real kappa_slip) const noexcept;
+  [[nodiscard]] Real feedforward_delta_i(Real curvature, Real kappa_slip, Real eta_slip, Real beta) const noexcept;
+
+ private:
+  GuidanceConfig cfg_{};
+  VehicleGeometry geo_{};
+  PathTracker trk_t_{};        // tractor antenna (metrics + time-consistent generator)
+  PathTracker trk_i_{};        // trailer antenna
+  PathTracker trk_front_t_{};  // tractor front axle (paper generator)
+  PathTracker trk_front_i_{};  // trailer RJ2 (paper generator)
+};
+
+/// Shift `heading` by a multiple of 2 pi so it is within pi of `near`.
+Real unwrap_near(Real heading, Real near) noexcept;
+
+}  // namespace tt::fw

@@ -1,0 +1,413 @@
+#include "firmware/app.hpp"
+
+namespace tt::fw {
+
+// The schedule. Order inside a frame = table order. Budgets: see docs/fw.md (measured).
+constexpr AppTask kTaskTable[kTaskCount] = {
+    {"sense", 1U, 0U, 200U, &App::task_sense},
+    {"supervise", 1U, 0U, 100U, &App::task_supervise},
+    {"est_fb", 20U, 0U, 3000U, &App::task_est_fb},
+    {"steer", 1U, 0U, 100U, &App::task_steer},
+    {"speed", 1U, 0U, 100U, &App::task_speed},
+    {"record", 20U, 0U, 200U, &App::task_record},
+    {"mhe_prep", 20U, 10U, 4000U, &App::task_mhe_prep},
+    {"nmpc_prep", 20U, 15U, 6000U, &App::task_nmpc_prep},
+};
+inline constexpr std::uint32_t kFrameMarginUs = 1000U;
+static_assert(dividers_valid(kTaskTable), "every divider must divide the 20-tick hyper-period");
+static_assert(worst_frame_budget(kTaskTable) <= kFrameUs - kFrameMarginUs,
+              "task budgets do not fit the 10 ms frame with 1 ms margin");
+
+namespace detail {
+struct BuiltinSolvers {};
+}  // namespace detail
+
+const char* to_string(InitStatus s) noexcept {
+  switch (s) {
+    case InitStatus::kOk: return "ok";
+    case InitStatus::kBadPath: return "bad_path";
+    case InitStatus::kBadLoopGains: return "bad_loop_gains";
+    case InitStatus::kBadConfig: return "bad_config";
+    case InitStatus::kNoSolvers: return "no_solvers";
+  }
+  return "?";
+}
+
+namespace {
+constexpr std::uint64_t age_us(std::uint64_t now, std::uint64_t t) noexcept { return now > t ? now - t : 0U; }
+bool finite(Real v) noexcept { return is_finite(v); }
+Real abs_r(Real v) noexcept { return v < 0.0F ? -v : v; }
+}  // namespace
+
+App::App() noexcept : sched_(kTaskTable) {}
+
+InitStatus App::init(const AppConfig& cfg, const perf::CycleClock& clock) noexcept {
+  const InitStatus s = init_common(cfg, clock);
+  if (s != InitStatus::kOk) {
+    return s;
+  }
+  // No built-in solver binding in this build: callers bind theirs with the other overload.
+  init_ok_ = false;
+  return InitStatus::kNoSolvers;
+}
+
+InitStatus App::init(const AppConfig& cfg, const perf::CycleClock& clock, IEstimator& est, IController& ctrl) noexcept {
+  const InitStatus s = init_common(cfg, clock);
+  if (s != InitStatus::kOk) {
+    return s;
+  }
+  est_ctrl_.bind(&est, &ctrl);
+  est_ctrl_.reset();
+  init_ok_ = est_ctrl_.bound();
+  return init_ok_ ? InitStatus::kOk : InitStatus::kNoSolvers;
+}
+
+InitStatus App::init_common(const AppConfig& cfg, const perf::CycleClock& clock) noexcept {
+  cfg_ = cfg;
+  clk_ = clock;
+  init_ok_ = false;
+  sched_.init(clock, cfg.slip_warn_interval_ticks);
+  sup_.configure(cfg.supervisor);
+  rec_.clear();
+  tel_ = Telemetry{};
+  in_ = SensorInputs{};
+  out_ = ActuatorOutputs{};
+  op_prev_ = OperatorInputs{};
+  snap_ = SensorSnapshot{};
+  sensor_faults_ = 0U;
+  last_gnss_us_ = 0U;
+  gnss_seen_ = false;
+  rtk_fixed_ = false;
+  ref_ = SteeringRefMsg{};
+  delay_pending_seq_ = 0U;
+  for (std::uint32_t& b : slip_window_) {
+    b = 0U;
+  }
+  slip_window_pos_ = 0U;
+  est_ctrl_.bind(nullptr, nullptr);
+  steer_t_.reset();
+  steer_i_.reset();
+  speed_.reset();
+
+  if (path_.build(cfg.path) != PathStatus::kOk) {
+    return InitStatus::kBadPath;
+  }
+  const VehicleGeometry& g = cfg.vehicle;
+  if (!(g.L_t_m > 0.1F) || !(g.L_i_m > 0.1F) || !(g.l_m >= 0.0F) || !(g.delta_t_max_rad > 0.0F) ||
+      !(g.delta_t_max_rad < 1.5F) || !(g.delta_i_max_rad > 0.0F) || !(g.delta_i_max_rad < 1.5F) ||
+      !(abs_r(g.l_sign) == 1.0F) || !(cfg.guidance.cruise_speed_mps >= 0.0F) ||
+      !(cfg.guidance.cruise_speed_mps <= cfg.est_ctrl.v_max_mps) || !(cfg.guidance.degraded_speed_mps >= 0.0F) ||
+      !finite(cfg.guidance.lookahead_m) || !(cfg.guidance.min_speed_mps > 0.0F) || cfg.est_ctrl.max_hold_cycles == 0U ||
+      cfg.est_ctrl.max_hold_cycles >= static_cast<std::uint32_t>(kN)) {
+    return InitStatus::kBadConfig;
+  }
+  constexpr double kDt = 1.0 / static_cast<double>(kBaseTickHz);
+  PidFxParams pt{};
+  PidFxParams pi{};
+  PidFxParams po{};
+  PidFxParams pp{};
+  if (make_pid_params(cfg.loops.steer_t, kDt, pt) != PidConfigStatus::kOk ||
+      make_pid_params(cfg.loops.steer_i, kDt, pi) != PidConfigStatus::kOk ||
+      make_pid_params(cfg.loops.speed_outer, kDt, po) != PidConfigStatus::kOk ||
+      make_pid_params(cfg.loops.pedal_inner, kDt, pp) != PidConfigStatus::kOk) {
+    return InitStatus::kBadLoopGains;
+  }
+  steer_t_.configure(pt);
+  steer_i_.configure(pi);
+  speed_.configure(po, pp);
+  est_ctrl_.configure(cfg.est_ctrl, cfg.guidance, cfg.vehicle, &path_);
+  return InitStatus::kOk;
+}
+
+void App::tick(std::uint64_t now_us, const SensorInputs& in, ActuatorOutputs& out) noexcept {
+  in_ = in;
+  out_.t_us = now_us;
+  const std::uint32_t slips = sched_.run_tick(*this, now_us);
+  // Overrun window: 8 buckets over overrun_window_ticks.
+  const std::uint32_t win = cfg_.supervisor.overrun_window_ticks;
+  const std::uint32_t bucket_len = win >= 8U ? win / 8U : 1U;
+  const auto pos = static_cast<std::uint32_t>((sched_.tick() / bucket_len) % 8U);
+  if (pos != slip_window_pos_) {
+    slip_window_pos_ = pos;
+    slip_window_[pos] = 0U;
+  }
+  slip_window_[pos] += slips;
+  std::uint32_t in_window = 0U;
+  for (std::uint32_t b : slip_window_) {
+    in_window += b;
+  }
+  tel_.overruns_in_window = in_window;
+  tel_.now_us = now_us;
+  tel_.tick = sched_.tick();
+  tel_.slips_total = sched_.total_slips();
+  tel_.missed_ticks = sched_.missed_ticks();
+  tel_.slip_warnings = sched_.warning().raised;
+  tel_.mode = sup_.mode();
+  tel_.last_event = sup_.last_event();
+  tel_.faults_active = sup_.active_faults();
+  tel_.faults_latched = sup_.latched_faults();
+  tel_.ready = sup_.ready();
+  tel_.solver_fallbacks = est_ctrl_.fallback_total();
+  tel_.non_finite_replaced = est_ctrl_.non_finite_total();
+  op_prev_ = in.op;
+  out = out_;
+}
+
+std::uint64_t App::now_within_frame_us(std::uint64_t now_us) const noexcept {
+  if (clk_.hz == 0U) {
+    return now_us;
+  }
+  const std::uint32_t ticks = clk_.read() - sched_.frame_start_ticks();
+  return now_us + (static_cast<std::uint64_t>(ticks) * 1000000ULL) / clk_.hz;
+}
+
+void App::task_sense(App& a, std::uint64_t now_us) noexcept {
+  const SensorInputs& in = a.in_;
+  const SensorLimits& L = a.cfg_.sensors;
+  FaultSet f = 0U;
+  SteeringSample st = in.steer;
+  const bool st_fresh = age_us(now_us, st.t_us) <= L.sample_stale_us;
+  if (!(st.delta_t_valid && st_fresh && finite(st.delta_t_rad) && abs_r(st.delta_t_rad) <= L.delta_t_abs_max_rad)) {
+    st.delta_t_valid = false;
+    f |= kFaultSteerSensor;
+    ++a.tel_.sensor_faults.steer;
+  }
+  if (!(st.delta_i_valid && st_fresh && finite(st.delta_i_rad) && abs_r(st.delta_i_rad) <= L.delta_i_abs_max_rad)) {
+    st.delta_i_valid = false;
+    f |= kFaultJointSensor;
+    ++a.tel_.sensor_faults.joint;
+  }
+  if (!(st.beta_valid && st_fresh && finite(st.beta_rad) && abs_r(st.beta_rad) <= L.beta_abs_max_rad)) {
+    st.beta_valid = false;
+    f |= kFaultHitchSensor;
+    ++a.tel_.sensor_faults.hitch;
+  }
+  SpeedSample sp = in.speed;
+  const bool sp_fresh = age_us(now_us, sp.t_us) <= L.sample_stale_us;
+  const bool v_ok = sp.speed_valid && sp_fresh && finite(sp.v_mps) && sp.v_mps >= L.v_min_mps && sp.v_mps <= L.v_max_mps;
+  const bool p_ok = sp.pedal_valid && sp_fresh && finite(sp.pedal_pos) && sp.pedal_pos >= -0.05F && sp.pedal_pos <= 1.05F;
+  if (!v_ok || !p_ok) {
+    f |= kFaultSpeedSensor;
+    ++a.tel_.sensor_faults.speed;
+  }
+  sp.speed_valid = v_ok;
+  sp.pedal_valid = p_ok;
+  a.snap_.steer = st;
+  a.snap_.speed = sp;
+
+  if (in.gnss.seq != a.snap_.gnss.seq || !a.gnss_seen_) {
+    GnssSample g = in.gnss;
+    const bool t_ok = finite(g.x_t_m) && finite(g.y_t_m) && abs_r(g.x_t_m) <= L.pos_abs_max_m && abs_r(g.y_t_m) <= L.pos_abs_max_m;
+    const bool i_ok = finite(g.x_i_m) && finite(g.y_i_m) && abs_r(g.x_i_m) <= L.pos_abs_max_m && abs_r(g.y_i_m) <= L.pos_abs_max_m;
+    if ((g.tractor_valid && !t_ok) || (g.trailer_valid && !i_ok) || g.t_us > now_us) {
+      ++a.tel_.sensor_faults.gnss;
+      g.tractor_valid = false;
+      g.trailer_valid = false;
+    }
+    if (g.tractor_valid && g.trailer_valid && g.quality != FixQuality::kNone) {
+      a.last_gnss_us_ = g.t_us;
+      a.gnss_seen_ = true;
+      a.rtk_fixed_ = g.quality == FixQuality::kRtkFixed;
+    }
+    a.snap_.gnss = g;
+  }
+  a.sensor_faults_ = f;
+}
+
+void App::task_supervise(App& a, std::uint64_t now_us) noexcept {
+  const EstCtrlOutput& ec = a.est_ctrl_.output();
+  SupervisorInputs si{};
+  si.now_us = now_us;
+  si.init_ok = a.init_ok_;
+  si.last_gnss_us = a.last_gnss_us_;
+  si.gnss_seen = a.gnss_seen_;
+  si.rtk_fixed = a.rtk_fixed_;
+  si.estimator_converged = ec.converged;
+  si.sensor_faults = a.sensor_faults_;
+  si.last_can_rx_us = a.in_.can.last_rx_us;
+  si.can_bus_off = a.in_.can.bus_off;
+  si.solver_failed_last = a.est_ctrl_.cycles() > 0U && ec.fallback;
+  si.solver_fail_consecutive = ec.fail_consecutive;
+  si.estimator_failed_last = a.est_ctrl_.cycles() > 0U && ec.mhe_status != solver::Status::kOk;
+  si.overruns_in_window = a.tel_.overruns_in_window;
+  si.end_of_path = ec.ref.end_of_path;
+  si.op_engage = a.in_.op.engage && !a.op_prev_.engage;
+  si.op_disengage = a.in_.op.disengage && !a.op_prev_.disengage;
+  si.op_reset = a.in_.op.reset && !a.op_prev_.reset;
+  si.op_stop = a.in_.op.stop;
+  const Mode before = a.sup_.mode();
+  const Mode after = a.sup_.step(si);
+  if (after != before) {
+    a.on_mode_change(before, after);
+  }
+}
+
+void App::on_mode_change(Mode from, Mode to) noexcept {
+  static_cast<void>(from);
+  steer_t_.reset();
+  steer_i_.reset();
+  speed_.reset();
+  if (to == Mode::kEngaged || to == Mode::kDegraded) {
+    if (from == Mode::kStandby) {
+      // Start from the newest published reference (bounded, finite by construction).
+      ref_ = est_ctrl_.output().cmd;
+    }
+  } else {
+    ref_ = SteeringRefMsg{};
+  }
+}
+
+void App::task_est_fb(App& a, std::uint64_t now_us) noexcept {
+  Real speed_ref = 0.0F;
+  const GuidanceConfig& g = a.cfg_.guidance;
+  if (a.sup_.mode() == Mode::kEngaged) {
+    speed_ref = g.cruise_speed_mps;
+  } else if (a.sup_.mode() == Mode::kDegraded) {
+    speed_ref = g.degraded_speed_mps < g.cruise_speed_mps ? g.degraded_speed_mps : g.cruise_speed_mps;
+  }
+  const EstCtrlOutput& o = a.est_ctrl_.feedback(now_us, a.snap_, speed_ref, a.autonomous());
+  a.tel_.est_ctrl = o;
+  a.delay_pending_seq_ = o.cmd.seq;
+  if (a.autonomous()) {
+    a.ref_ = o.cmd;
+  }
+}
+
+void App::task_steer(App& a, std::uint64_t now_us) noexcept {
+  LowLevelMsg& lo = a.tel_.low;
+  lo.t_us = now_us;
+  const SteeringSample& st = a.snap_.steer;
+  lo.delta_t_meas = fx::Q16_16::from_float(st.delta_t_rad);
+  lo.delta_i_meas = fx::Q16_16::from_float(st.delta_i_rad);
+  if (a.autonomous()) {
+    lo.delta_t_ref = fx::Q16_16::from_float(a.ref_.delta_t_ref_rad);
+    lo.delta_i_ref = fx::Q16_16::from_float(a.ref_.delta_i_ref_rad);
+    lo.u_steer_t = st.delta_t_valid ? a.steer_t_.update(lo.delta_t_ref, lo.delta_t_meas) : fx::Q16_16::zero();
+    lo.u_steer_i = st.delta_i_valid ? a.steer_i_.update(lo.delta_i_ref, lo.delta_i_meas) : fx::Q16_16::zero();
+    if (!st.delta_t_valid) {
+      a.steer_t_.reset();
+    }
+    if (!st.delta_i_valid) {
+      a.steer_i_.reset();
+    }
+  } else {
+    lo.delta_t_ref = lo.delta_t_meas;
+    lo.delta_i_ref = lo.delta_i_meas;
+    lo.u_steer_t = fx::Q16_16::zero();
+    lo.u_steer_i = fx::Q16_16::zero();
+  }
+  a.out_.steer_valve_t = lo.u_steer_t;
+  a.out_.steer_valve_i = lo.u_steer_i;
+  a.tel_.applied_ref = a.ref_;
+  // Measurement-to-command delay: the first loop output computed after a publication.
+  if (a.delay_pending_seq_ != 0U) {
+    const SteeringRefMsg& c = a.est_ctrl_.output().cmd;
+    const std::uint64_t t_cmd = a.now_within_frame_us(now_us);
+    const std::uint64_t d = t_cmd > c.meas_t_us ? t_cmd - c.meas_t_us : 0U;
+    a.tel_.delay_us.add(d > 0xFFFFFFFFULL ? 0xFFFFFFFFU : static_cast<std::uint32_t>(d));
+    a.delay_pending_seq_ = 0U;
+  }
+}
+
+void App::task_speed(App& a, std::uint64_t now_us) noexcept {
+  static_cast<void>(now_us);
+  LowLevelMsg& lo = a.tel_.low;
+  const SpeedSample& sp = a.snap_.speed;
+  const fx::Q16_16 pedal = fx::Q16_16::from_float(sp.pedal_pos);
+  fx::Q16_16 u = fx::Q16_16::zero();
+  const Mode m = a.sup_.mode();
+  if (a.autonomous() && sp.speed_valid && sp.pedal_valid) {
+    u = a.speed_.update(fx::Q16_16::from_float(a.ref_.speed_ref_mps), fx::Q16_16::from_float(sp.v_mps), pedal);
+  } else if ((m == Mode::kSafeStop || a.autonomous()) && sp.pedal_valid) {
+    u = a.speed_.stop(pedal);  // speed to zero: pedal released under closed loop
+  } else {
+    a.speed_.reset();
+  }
+  lo.pedal_sp = a.speed_.pedal_setpoint();
+  lo.u_throttle = u;
+  a.out_.throttle_valve = u;
+  a.out_.safe_stop = m == Mode::kSafeStop;
+  a.out_.autonomous = a.autonomous();
+  if (a.out_.safe_stop) {
+    a.out_.steer_valve_t = fx::Q16_16::zero();
+    a.out_.steer_valve_i = fx::Q16_16::zero();
+  }
+}
+
+void App::task_record(App& a, std::uint64_t now_us) noexcept {
+  const EstCtrlOutput& o = a.tel_.est_ctrl;
+  const SensorSnapshot& s = a.snap_;
+  Record r{};
+  r.t_us = now_us;
+  r.meas_t_us = o.cmd.meas_t_us;
+  r.cycle = static_cast<std::uint32_t>(a.est_ctrl_.cycles());
+  r.mode = static_cast<std::uint8_t>(a.sup_.mode());
+  r.mhe_status = static_cast<std::uint8_t>(o.mhe_status);
+  r.nmpc_status = static_cast<std::uint8_t>(o.nmpc_status);
+  r.ref_source = static_cast<std::uint8_t>(o.cmd.source);
+  r.faults_active = a.sup_.active_faults();
+  r.faults_latched = a.sup_.latched_faults();
+  r.meas_valid = o.meas_valid_mask;
+  r.gnss_quality = static_cast<std::uint8_t>(s.gnss.quality);
+  r.fallback = o.fallback ? 1U : 0U;
+  r.converged = o.converged ? 1U : 0U;
+  r.gnss_x_t = s.gnss.x_t_m;
+  r.gnss_y_t = s.gnss.y_t_m;
+  r.gnss_x_i = s.gnss.x_i_m;
+  r.gnss_y_i = s.gnss.y_i_m;
+  r.meas_delta_t = s.steer.delta_t_rad;
+  r.meas_delta_i = s.steer.delta_i_rad;
+  r.meas_beta = s.steer.beta_rad;
+  r.meas_v = s.speed.v_mps;
+  r.est_x_t = o.est.x[0];
+  r.est_y_t = o.est.x[1];
+  r.est_theta = o.est.x[2];
+  r.est_x_i = o.est.x[3];
+  r.est_y_i = o.est.x[4];
+  r.est_psi = o.est.x[5];
+  r.est_v = o.est.v_mps;
+  r.est_mu = o.est.mu;
+  r.est_kappa = o.est.kappa;
+  r.est_eta = o.est.eta;
+  r.est_beta = o.est.beta_rad;
+  r.ref_x_t = o.ref.xref[0][0];
+  r.ref_y_t = o.ref.xref[0][1];
+  r.ref_x_i = o.ref.xref[0][3];
+  r.ref_y_i = o.ref.xref[0][4];
+  r.ref_x_t_end = o.ref.xref[kN][0];
+  r.ref_y_t_end = o.ref.xref[kN][1];
+  r.s_tractor = o.ref.s_tractor_m;
+  r.s_trailer = o.ref.s_trailer_m;
+  r.xte_tractor = o.ref.xte_tractor_m;
+  r.xte_trailer = o.ref.xte_trailer_m;
+  r.seg_tractor = o.ref.seg_tractor;
+  r.seg_trailer = o.ref.seg_trailer;
+  r.cmd_delta_t = o.cmd.delta_t_ref_rad;
+  r.cmd_delta_i = o.cmd.delta_i_ref_rad;
+  r.cmd_speed = o.cmd.speed_ref_mps;
+  r.u_steer_t = a.tel_.low.u_steer_t.to_float();
+  r.u_steer_i = a.tel_.low.u_steer_i.to_float();
+  r.u_throttle = a.tel_.low.u_throttle.to_float();
+  r.pedal_sp = a.tel_.low.pedal_sp.to_float();
+  r.mhe_prep_ticks = o.mhe_times.prepare_ticks;
+  r.mhe_fb_ticks = o.mhe_times.feedback_ticks;
+  r.nmpc_prep_ticks = o.nmpc_times.prepare_ticks;
+  r.nmpc_fb_ticks = o.nmpc_times.feedback_ticks;
+  r.nmpc_iter = o.nmpc_times.iterations;
+  r.fb_task_ticks = a.sched_.stats(2U).exec.stats().last;
+  r.delay_us = a.tel_.delay_us.last;
+  r.slips_total = a.sched_.total_slips();
+  a.rec_.push(r);
+}
+
+void App::task_mhe_prep(App& a, std::uint64_t now_us) noexcept {
+  static_cast<void>(now_us);
+  a.est_ctrl_.prepare_estimator();
+}
+
+void App::task_nmpc_prep(App& a, std::uint64_t now_us) noexcept {
+  static_cast<void>(now_us);
+  a.est_ctrl_.prepare_controller();
+}
+
+}  // namespace tt::fw

@@ -1,0 +1,225 @@
+#include "firmware/guidance/path.hpp"
+
+#include <cmath>
+
+namespace tt::fw {
+
+namespace {
+constexpr Real kPi = 3.14159265358979F;
+constexpr Real kTwoPi = 6.28318530717959F;
+constexpr Real kMinRadius = 0.5F;   // tighter arcs are rejected
+constexpr Real kMaxLength = 10000.0F;
+
+bool finite(Real v) noexcept { return v == v && v < 3.0e38F && v > -3.0e38F; }
+}  // namespace
+
+PathSpec make_figure8(Real c_m, Real r_m) noexcept {
+  PathSpec p{};
+  const Real alpha = std::asin(r_m / c_m);
+  const Real tangent = std::sqrt(c_m * c_m - r_m * r_m);
+  const Real arc = (kPi + 2.0F * alpha) * r_m;
+  p.x0_m = 0.0F;
+  p.y0_m = 0.0F;
+  p.heading0_rad = -alpha;
+  p.count = 5U;
+  p.seg[0] = SegmentSpec{tangent, 0.0F};
+  p.seg[1] = SegmentSpec{arc, 1.0F / r_m};
+  p.seg[2] = SegmentSpec{2.0F * tangent, 0.0F};
+  p.seg[3] = SegmentSpec{arc, -1.0F / r_m};
+  p.seg[4] = SegmentSpec{tangent, 0.0F};
+  return p;
+}
+
+PathSpec make_straight(Real length_m) noexcept {
+  PathSpec p{};
+  p.count = 1U;
+  p.seg[0] = SegmentSpec{length_m, 0.0F};
+  return p;
+}
+
+PathStatus Path::build(const PathSpec& spec) noexcept {
+  n_ = 0U;
+  if (spec.count == 0U) {
+    return PathStatus::kEmpty;
+  }
+  if (spec.count > kMaxSegments) {
+    return PathStatus::kTooManySegments;
+  }
+  if (!finite(spec.x0_m) || !finite(spec.y0_m) || !finite(spec.heading0_rad)) {
+    return PathStatus::kBadSegment;
+  }
+  Real x = spec.x0_m;
+  Real y = spec.y0_m;
+  Real h = spec.heading0_rad;
+  Real s = 0.0F;
+  for (std::size_t i = 0U; i < spec.count; ++i) {
+    const Real len = spec.seg[i].length_m;
+    const Real k = spec.seg[i].curvature_1pm;
+    if (!finite(len) || !finite(k) || len <= 0.0F || len > kMaxLength || std::fabs(k) > 1.0F / kMinRadius) {
+      return PathStatus::kBadSegment;
+    }
+    x0_[i] = x;
+    y0_[i] = y;
+    h0_[i] = h;
+    len_[i] = len;
+    k_[i] = k;
+    s0_[i] = s;
+    // Advance to the segment end.
+    if (k == 0.0F) {
+      x += len * std::cos(h);
+      y += len * std::sin(h);
+    } else {
+      const Real h1 = h + k * len;
+      x += (std::sin(h1) - std::sin(h)) / k;
+      y += (std::cos(h) - std::cos(h1)) / k;
+      h = h1;
+    }
+    s += len;
+  }
+  n_ = spec.count;
+  return PathStatus::kOk;
+}
+
+PathMatch Path::match_segment(std::size_t i, Real x, Real y) const noexcept {
+  PathMatch m{};
+  m.segment = static_cast<std::uint16_t>(i);
+  const Real k = k_[i];
+  const Real len = len_[i];
+  Real sl = 0.0F;
+  if (k == 0.0F) {
+    const Real tx = std::cos(h0_[i]);
+    const Real ty = std::sin(h0_[i]);
+    const Real dx = x - x0_[i];
+    const Real dy = y - y0_[i];
+    sl = dx * tx + dy * ty;
+    sl = sl < 0.0F ? 0.0F : (sl > len ? len : sl);
+    m.px_m = x0_[i] + sl * tx;
+    m.py_m = y0_[i] + sl * ty;
+  } else {
+    const Real r = 1.0F / std::fabs(k);
+    const Real sgn = k > 0.0F ? 1.0F : -1.0F;
+    // Centre: left normal (k > 0) or right normal (k < 0) times R.
+    const Real cx = x0_[i] - sgn * r * std::sin(h0_[i]);
+    const Real cy = y0_[i] + sgn * r * std::cos(h0_[i]);
+    const Real a0 = std::atan2(y0_[i] - cy, x0_[i] - cx);
+    const Real a = std::atan2(y - cy, x - cx);
+    Real da = sgn * (a - a0);  // in (-2 pi, 2 pi): a and a0 are in [-pi, pi]
+    if (da < 0.0F) {
+      da += kTwoPi;
+    }
+    if (da >= kTwoPi) {
+      da -= kTwoPi;
+    }
+    const Real sweep = len / r;
+    if (da <= sweep) {
+      sl = da * r;
+    } else {
+      // Outside the arc's angular range: nearer end point (by angle gap).
+      sl = (da - sweep) < (kTwoPi - da) ? len : 0.0F;
+    }
+    const Real ae = a0 + sgn * sl / r;
+    m.px_m = cx + r * std::cos(ae);
+    m.py_m = cy + r * std::sin(ae);
+  }
+  m.heading_rad = h0_[i] + k * sl;
+  m.curvature_1pm = k;
+  m.s_m = s0_[i] + sl;
+  const Real ex = x - m.px_m;
+  const Real ey = y - m.py_m;
+  m.dist_m = std::sqrt(ex * ex + ey * ey);
+  // Signed by the side of the tangent at the closest point (> 0 left).
+  const Real cross = std::cos(m.heading_rad) * ey - std::sin(m.heading_rad) * ex;
+  m.xte_m = cross >= 0.0F ? m.dist_m : -m.dist_m;
+  return m;
+}
+
+PathMatch Path::match_global(Real x, Real y) const noexcept {
+  PathMatch best{};
+  bool have = false;
+  for (std::size_t i = 0U; i < n_; ++i) {
+    const PathMatch m = match_segment(i, x, y);
+    if (!have || m.dist_m < best.dist_m) {
+      best = m;
+      have = true;
+    }
+  }
+  return best;
+}
+
+PathPoint Path::at(Real s) const noexcept {
+  PathPoint p{};
+  if (n_ == 0U) {
+    return p;
+  }
+  if (!(s > 0.0F)) {  // also NaN
+    s = 0.0F;
+  }
+  std::size_t i = 0U;
+  for (std::size_t j = 0U; j < n_; ++j) {
+    if (s >= s0_[j]) {
+      i = j;
+    }
+  }
+  Real sl = s - s0_[i];
+  const bool beyond = sl > len_[i];
+  Real extra = 0.0F;
+  if (beyond) {
+    extra = sl - len_[i];
+    sl = len_[i];
+  }
+  const Real k = k_[i];
+  const Real h = h0_[i] + k * sl;
+  if (k == 0.0F) {
+    p.x_m = x0_[i] + sl * std::cos(h0_[i]);
+    p.y_m = y0_[i] + sl * std::sin(h0_[i]);
+  } else {
+    p.x_m = x0_[i] + (std::sin(h) - std::sin(h0_[i])) / k;
+    p.y_m = y0_[i] + (std::cos(h0_[i]) - std::cos(h)) / k;
+  }
+  p.heading_rad = h;
+  p.curvature_1pm = beyond ? 0.0F : k;
+  if (beyond) {
+    p.x_m += extra * std::cos(h);
+    p.y_m += extra * std::sin(h);
+  }
+  p.segment = static_cast<std::uint16_t>(i);
+  return p;
+}
+
+PathMatch PathTracker::update(const Path& path, Real x, Real y) noexcept {
+  if (!path.valid()) {
+    return PathMatch{};
+  }
+  if (!acquired_ || seg_ >= path.size()) {
+    const PathMatch g = path.match_global(x, y);
+    seg_ = g.segment;
+    acquired_ = true;
+    return g;
+  }
+  // At most a few advances per call (a 5 Hz step moves far less than one segment); bounded.
+  constexpr int kMaxMoves = 4;
+  PathMatch cur = path.match_segment(seg_, x, y);
+  for (int it = 0; it < kMaxMoves; ++it) {
+    const Real sl = cur.s_m - path.segment_start_s(seg_);
+    const Real tol = 1.0e-4F;
+    if (sl >= path.segment_length(seg_) - tol && static_cast<std::size_t>(seg_) + 1U < path.size()) {
+      const PathMatch nxt = path.match_segment(static_cast<std::size_t>(seg_) + 1U, x, y);
+      if (nxt.dist_m <= cur.dist_m + tol) {
+        seg_ = static_cast<std::uint16_t>(seg_ + 1U);
+        cur = nxt;
+        continue;
+      }
+    } else if (sl <= tol && seg_ > 0U) {
+      const PathMatch prv = path.match_segment(static_cast<std::size_t>(seg_) - 1U, x, y);
+      if (prv.dist_m + tol < cur.dist_m) {
+        seg_ = static_cast<std::uint16_t>(seg_ - 1U);
+        cur = prv;
+        continue;
+      }
+    }
+    break;
+  }
+  return cur;
+}
+
+}  // namespace tt::fw

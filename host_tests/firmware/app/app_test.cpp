@@ -1,0 +1,108 @@
+// Whole-firmware tests through the public App interface (app.hpp) with solver doubles.
+#include "firmware/app.hpp"
+
+#include <gtest/gtest.h>
+
+#include "alloc_guard.hpp"
+#include "fw_fakes.hpp"
+
+namespace {
+
+using tt::fw::App;
+using tt::fw::Mode;
+using tt::test::FakeController;
+using tt::test::FakeEstimator;
+using tt::test::healthy_inputs;
+using tt::test::ManualClock;
+
+App g_app;  // statically allocated, as on the target
+
+struct Rig {
+  FakeEstimator est;
+  FakeController ctrl;
+  tt::fw::ActuatorOutputs out{};
+  std::uint64_t now = 0U;
+  tt::fw::SensorInputs in{};
+
+  tt::fw::InitStatus init(const tt::fw::AppConfig& cfg = tt::fw::default_config()) {
+    ManualClock::ticks() = 0U;
+    return g_app.init(cfg, ManualClock::clock(), est, ctrl);
+  }
+  /// Run n ticks of healthy input; `op` applied on the first tick only.
+  void run(int n, tt::fw::OperatorInputs op = {}) {
+    for (int i = 0; i < n; ++i) {
+      in = healthy_inputs(now);
+      if (i == 0) {
+        in.op = op;
+      }
+      ManualClock::ticks() += 50U;
+      g_app.tick(now, in, out);
+      now += 10000U;
+    }
+  }
+};
+
+TEST(App, InitWithoutSolversReportsIt) {
+  ManualClock::ticks() = 0U;
+  EXPECT_EQ(g_app.init(tt::fw::default_config(), ManualClock::clock()), tt::fw::InitStatus::kNoSolvers);
+}
+
+TEST(App, RejectsEmptyPath) {
+  Rig r;
+  tt::fw::AppConfig cfg = tt::fw::default_config();
+  cfg.path.count = 0U;
+  EXPECT_EQ(r.init(cfg), tt::fw::InitStatus::kBadPath);
+  r.run(2);
+  EXPECT_EQ(g_app.mode(), Mode::kSafeStop);  // INIT -> SAFE_STOP on a rejected configuration
+  EXPECT_TRUE(r.out.safe_stop);
+  EXPECT_NE(g_app.supervisor().latched_faults() & tt::fw::kFaultConfig, 0U);
+}
+
+TEST(App, RejectsBadLoopGains) {
+  Rig r;
+  tt::fw::AppConfig cfg = tt::fw::default_config();
+  cfg.loops.steer_t.out_max = 2.0;
+  EXPECT_EQ(r.init(cfg), tt::fw::InitStatus::kBadLoopGains);
+}
+
+TEST(App, StandbyThenEngageThenStop) {
+  Rig r;
+  ASSERT_EQ(r.init(), tt::fw::InitStatus::kOk);
+  r.run(1);
+  EXPECT_EQ(g_app.mode(), Mode::kStandby);
+  // Estimator converges after converge_cycles 5 Hz cycles with fresh GNSS.
+  r.run(20 * 12);
+  EXPECT_TRUE(g_app.telemetry().ready);
+  EXPECT_EQ(r.est.feedbacks, 12U);  // 13 cycles; the first had no preparation yet (skipped, counted as a failure)
+  EXPECT_GE(r.ctrl.prepares, 12U);
+  r.run(5, tt::fw::OperatorInputs{true, false, false, false});
+  EXPECT_EQ(g_app.mode(), Mode::kEngaged);
+  EXPECT_TRUE(r.out.autonomous);
+  r.run(40);
+  const auto& t = g_app.telemetry();
+  EXPECT_EQ(t.applied_ref.source, tt::fw::RefSource::kNmpc);
+  EXPECT_FLOAT_EQ(t.applied_ref.delta_t_ref_rad, 0.1F);
+  EXPECT_GT(r.out.steer_valve_t.raw, 0);   // wheels at 0, reference +0.1 rad: steer left
+  EXPECT_GT(r.out.throttle_valve.raw, 0);  // speed 0, set-point 1 m/s: push the pedal
+  EXPECT_GT(g_app.recorder().size(), 10U);
+  EXPECT_GT(t.delay_us.count, 10U);
+  r.run(1, tt::fw::OperatorInputs{false, false, false, true});
+  EXPECT_EQ(g_app.mode(), Mode::kSafeStop);
+  EXPECT_TRUE(r.out.safe_stop);
+  EXPECT_EQ(r.out.steer_valve_t.raw, 0);
+  EXPECT_EQ(r.out.steer_valve_i.raw, 0);
+  EXPECT_LE(r.out.throttle_valve.raw, 0);  // pedal released
+}
+
+TEST(App, NoHeapInTick) {
+  Rig r;
+  ASSERT_EQ(r.init(), tt::fw::InitStatus::kOk);
+  r.run(300);
+  tt::test::AllocGuard guard;
+  r.run(20 * 10, tt::fw::OperatorInputs{true, false, false, false});
+  r.run(20 * 5);
+  EXPECT_EQ(guard.allocations(), 0U);
+  EXPECT_EQ(g_app.mode(), Mode::kEngaged);
+}
+
+}  // namespace
