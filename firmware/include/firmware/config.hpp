@@ -27,9 +27,11 @@ struct SensorLimits {
 /// The 100 Hz loops (paper IV-A: PI on each steering actuator, PID cascade on speed).
 struct LoopConfig {
   /// Tractor steering: input rad, output valve [-1, 1]. Deadband compensation off by default.
-  PidGains steer_t{2.5, 1.0, 0.0, -1.0, 1.0, 10.0, 0.0, 0.0};
+  /// Valve -> angular rate is an integrating plant: P does the work, a small I removes the
+  /// residual of leaks and deadband; 10 /s rate limit (full stroke in 0.2 s).
+  PidGains steer_t{8.0, 0.5, 0.0, -1.0, 1.0, 10.0, 0.0, 0.0};
   /// Trailer joint: slower actuator.
-  PidGains steer_i{3.0, 1.0, 0.0, -1.0, 1.0, 10.0, 0.0, 0.0};
+  PidGains steer_i{8.0, 0.5, 0.0, -1.0, 1.0, 10.0, 0.0, 0.0};
   /// Outer speed loop: m/s -> pedal set-point [0, 1].
   PidGains speed_outer{0.4, 0.2, 0.0, 0.0, 1.0, 1.0, 0.0, 0.0};
   /// Inner pedal loop: pedal position -> valve [-1, 1].
