@@ -1,0 +1,136 @@
+// Path geometry: exact closest point and signed cross-track error per segment, segment
+// tracking through the figure-8 crossing.
+#include "firmware/guidance/path.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace {
+
+using tt::fw::Path;
+using tt::fw::PathSpec;
+using tt::fw::PathTracker;
+using tt::fw::Real;
+
+constexpr double kPi = 3.14159265358979;
+
+Path build(const PathSpec& s) {
+  Path p;
+  EXPECT_EQ(p.build(s), tt::fw::PathStatus::kOk);
+  return p;
+}
+
+TEST(Path, Figure8HasTheReconstructedDimensions) {
+  const Path p = build(tt::fw::make_figure8(25.0F, 10.0F));
+  ASSERT_EQ(p.size(), 5U);
+  const double alpha = std::asin(10.0 / 25.0);
+  const double tangent = std::sqrt(25.0 * 25.0 - 100.0);
+  const double arc = (kPi + 2.0 * alpha) * 10.0;
+  EXPECT_NEAR(p.length(), 4.0 * tangent + 2.0 * arc, 1e-3);
+  EXPECT_NEAR(p.length(), 170.95, 0.05);  // PAPER-NOTES 17: about 171 m
+  // Closed: the end point and heading equal the start.
+  const auto end = p.at(p.length());
+  EXPECT_NEAR(end.x_m, 0.0F, 2e-4F);
+  EXPECT_NEAR(end.y_m, 0.0F, 2e-4F);
+  EXPECT_NEAR(end.heading_rad, -alpha, 1e-4);
+  // Arc 1 turns left through pi + 2 alpha (heading unwrapped, ~ +203.6 deg at its end).
+  EXPECT_NEAR(p.at(static_cast<Real>(tangent + arc)).heading_rad, kPi + alpha, 1e-4);
+  // The right arc's centre is (+25, 0): its midpoint is on the far side at (35, 0).
+  const auto mid = p.at(static_cast<Real>(tangent + 0.5 * arc));
+  EXPECT_NEAR(mid.x_m, 35.0F, 1e-3F);
+  EXPECT_NEAR(mid.y_m, 0.0F, 1e-3F);
+}
+
+TEST(Path, LineCrossTrackIsSignedDistance) {
+  const Path p = build(tt::fw::make_straight(10.0F));
+  auto m = p.match_segment(0U, 3.0F, 0.25F);
+  EXPECT_FLOAT_EQ(m.s_m, 3.0F);
+  EXPECT_FLOAT_EQ(m.xte_m, 0.25F);  // left of a path along +x
+  m = p.match_segment(0U, 4.0F, -0.5F);
+  EXPECT_FLOAT_EQ(m.xte_m, -0.5F);
+  // Beyond the end: distance to the end point, s clamped.
+  m = p.match_segment(0U, 13.0F, 4.0F);
+  EXPECT_FLOAT_EQ(m.s_m, 10.0F);
+  EXPECT_FLOAT_EQ(m.dist_m, 5.0F);
+}
+
+TEST(Path, ArcCrossTrackIsDistanceToCentreMinusRadius) {
+  PathSpec s{};
+  s.count = 1U;
+  s.seg[0] = tt::fw::SegmentSpec{static_cast<Real>(kPi * 10.0), 0.1F};  // half circle left, centre (0, 10)
+  const Path p = build(s);
+  for (double phi_deg : {5.0, 45.0, 90.0, 135.0, 175.0}) {  // progress angle along the arc
+    for (double d : {9.0, 9.7, 10.0, 10.4, 12.0}) {      // distance from the centre
+      const double phi = phi_deg * kPi / 180.0;
+      const auto x = static_cast<Real>(d * std::sin(phi));
+      const auto y = static_cast<Real>(10.0 - d * std::cos(phi));
+      const auto m = p.match_segment(0U, x, y);
+      EXPECT_NEAR(m.xte_m, 10.0 - d, 2e-5) << phi_deg << " " << d;  // inside (left) positive
+      EXPECT_NEAR(m.s_m, 10.0 * phi, 2e-4) << phi_deg << " " << d;
+    }
+  }
+  // A right-turning arc: inside is to the right, so the sign flips.
+  s.seg[0].curvature_1pm = -0.1F;  // centre (0, -10)
+  const Path q = build(s);
+  const auto m = q.match_segment(0U, 0.0F, -0.5F);  // 0.5 m inside
+  EXPECT_NEAR(m.xte_m, -0.5F, 1e-5F);
+}
+
+TEST(Path, RejectsBadSpecs) {
+  Path p;
+  PathSpec s{};
+  EXPECT_EQ(p.build(s), tt::fw::PathStatus::kEmpty);
+  s.count = 1U;
+  s.seg[0] = tt::fw::SegmentSpec{-1.0F, 0.0F};
+  EXPECT_EQ(p.build(s), tt::fw::PathStatus::kBadSegment);
+  s.seg[0] = tt::fw::SegmentSpec{1.0F, 5.0F};  // R = 0.2 m
+  EXPECT_EQ(p.build(s), tt::fw::PathStatus::kBadSegment);
+  s.seg[0] = tt::fw::SegmentSpec{std::nanf(""), 0.0F};
+  EXPECT_EQ(p.build(s), tt::fw::PathStatus::kBadSegment);
+  s.count = static_cast<std::uint32_t>(tt::fw::kMaxSegments + 1U);
+  EXPECT_EQ(p.build(s), tt::fw::PathStatus::kTooManySegments);
+  EXPECT_FALSE(p.valid());
+}
+
+TEST(PathTracker, FollowsTheFigure8ThroughTheCrossingWithoutJumps) {
+  const Path p = build(tt::fw::make_figure8(25.0F, 10.0F));
+  PathTracker trk;
+  // Drive along the path with a slowly varying lateral offset (+-0.8 m), 0.2 m steps.
+  Real prev_s = -1.0F;
+  int segment_changes = 0;
+  std::uint16_t prev_seg = 0U;
+  const int steps = static_cast<int>(p.length() / 0.2F);
+  for (int k = 0; k <= steps; ++k) {
+    const Real s = 0.2F * static_cast<Real>(k);
+    const auto pt = p.at(s);
+    const Real off = 0.8F * std::sin(0.05F * s);
+    const Real x = pt.x_m - off * std::sin(pt.heading_rad);
+    const Real y = pt.y_m + off * std::cos(pt.heading_rad);
+    const auto m = trk.update(p, x, y);
+    EXPECT_GE(m.s_m, prev_s - 1e-3F) << "s went backwards at k=" << k;
+    if (prev_s >= 0.0F) {
+      EXPECT_LT(m.s_m - prev_s, 0.5F) << "s jumped at k=" << k;
+    }
+    if (prev_s >= 0.0F) {
+      EXPECT_NEAR(m.xte_m, off, 5e-3F) << k;
+    }
+    if (m.segment != prev_seg) {
+      ++segment_changes;
+      EXPECT_EQ(m.segment, prev_seg + 1U);
+    }
+    prev_seg = m.segment;
+    prev_s = m.s_m;
+  }
+  EXPECT_EQ(segment_changes, 4);
+  // A global match at the crossing is ambiguous (three segments pass the origin);
+  // the tracker on segment 2 stays there.
+  PathTracker t2;
+  const Real s_mid = p.segment_start_s(2U) + 0.5F * p.segment_length(2U);
+  const auto c = p.at(s_mid - 1.0F);
+  static_cast<void>(t2.update(p, p.at(s_mid - 5.0F).x_m, p.at(s_mid - 5.0F).y_m));
+  const auto m = t2.update(p, c.x_m + 0.05F, c.y_m + 0.3F);
+  EXPECT_EQ(m.segment, 2U);
+}
+
+}  // namespace

@@ -1,0 +1,96 @@
+// Reference generators: the paper's look-ahead rule and the time-consistent generator with
+// curvature feed-forward.
+#include "firmware/guidance/reference.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace {
+
+using tt::fw::Path;
+using tt::fw::Real;
+using tt::fw::ReferenceGenerator;
+using tt::fw::ReferenceInput;
+using tt::fw::ReferenceMsg;
+
+tt::fw::EstimateMsg on_straight(Real x, Real v) {
+  tt::fw::EstimateMsg e{};
+  e.x[0] = x;
+  e.x[1] = 0.0F;
+  e.x[2] = 0.0F;
+  e.x[3] = x - 2.4F;
+  e.x[4] = 0.0F;
+  e.x[5] = 0.0F;
+  e.v_mps = v;
+  return e;
+}
+
+TEST(Reference, PaperLookaheadIsFrontAxlePlusScaledDistanceHeldOverHorizon) {
+  Path p;
+  ASSERT_EQ(p.build(tt::fw::make_straight(100.0F)), tt::fw::PathStatus::kOk);
+  tt::fw::GuidanceConfig g{};
+  g.generator = tt::fw::RefGenerator::kPaperLookahead;
+  const tt::fw::VehicleGeometry geo{};
+  for (Real v : {1.0F, 2.0F}) {
+    ReferenceGenerator rg;
+    rg.configure(g, geo);
+    ReferenceInput in{};
+    in.est = on_straight(10.0F, v);
+    in.delta_t_meas_rad = 0.05F;
+    in.delta_i_meas_rad = -0.02F;
+    ReferenceMsg out{};
+    rg.generate(p, in, out);
+    const Real expect_t = 10.0F + geo.L_t_m + 1.6F * v;  // 13.0 m at 1 m/s (= 3.0 m ahead of the antenna)
+    for (int j = 0; j <= tt::fw::kN; ++j) {
+      EXPECT_NEAR(out.xref[j][0], expect_t, 1e-4F);
+      EXPECT_NEAR(out.xref[j][3], 10.0F - 2.4F + geo.L_i_m + 1.6F * v, 1e-4F);
+    }
+    for (int j = 0; j < tt::fw::kN; ++j) {
+      EXPECT_FLOAT_EQ(out.uref[j][0], 0.05F);  // last measured angles (PAPER-NOTES 14)
+      EXPECT_FLOAT_EQ(out.uref[j][1], -0.02F);
+    }
+  }
+}
+
+TEST(Reference, TimeConsistentAdvancesAtSpeedWithFeedForwardOnArcs) {
+  Path p;
+  tt::fw::PathSpec s{};
+  s.count = 2U;
+  s.seg[0] = tt::fw::SegmentSpec{20.0F, 0.0F};
+  s.seg[1] = tt::fw::SegmentSpec{30.0F, 0.1F};
+  ASSERT_EQ(p.build(s), tt::fw::PathStatus::kOk);
+  tt::fw::GuidanceConfig g{};
+  g.generator = tt::fw::RefGenerator::kTimeConsistent;
+  const tt::fw::VehicleGeometry geo{};
+  ReferenceGenerator rg;
+  rg.configure(g, geo);
+  ReferenceInput in{};
+  in.est = on_straight(18.0F, 1.0F);
+  in.est.x[1] = 0.3F;  // off track: the projection removes the offset
+  ReferenceMsg out{};
+  rg.generate(p, in, out);
+  EXPECT_NEAR(out.xte_tractor_m, 0.3F, 1e-5F);
+  for (int j = 0; j <= tt::fw::kN; ++j) {
+    const auto pt = p.at(18.0F + 0.2F * static_cast<Real>(j));
+    EXPECT_NEAR(out.xref[j][0], pt.x_m, 1e-4F);
+    EXPECT_NEAR(out.xref[j][1], pt.y_m, 1e-4F);
+    EXPECT_NEAR(out.xref[j][2], pt.heading_rad, 1e-5F);
+  }
+  // Straight part: zero feed-forward; arc part: atan(L_t / R) (1 m/s * 0.2 s = 0.2 m per node).
+  EXPECT_FLOAT_EQ(out.uref[0][0], 0.0F);
+  EXPECT_NEAR(out.uref[14][0], std::atan(1.4F * 0.1F), 1e-6F);
+  // Trailer feed-forward solves eq. (1) for a steady turn: check the yaw rates match.
+  const Real di = out.uref[14][1];
+  const Real a = di;  // beta = 0, eta = 1
+  const Real psi_rate = (std::sin(a) + (1.1F / 1.4F) * std::tan(out.uref[14][0]) * std::cos(a)) / 1.3F;
+  EXPECT_NEAR(psi_rate, 0.1F, 1e-5F);  // = theta rate / v = curvature
+}
+
+TEST(Reference, UnwrapKeepsHeadingNearTheEstimate) {
+  EXPECT_NEAR(tt::fw::unwrap_near(0.1F, 6.2F), 0.1F + 6.2831853F, 1e-5F);
+  EXPECT_NEAR(tt::fw::unwrap_near(3.0F, -3.0F), 3.0F - 6.2831853F, 1e-5F);
+  EXPECT_NEAR(tt::fw::unwrap_near(1.0F, 1.2F), 1.0F, 1e-6F);
+}
+
+}  // namespace
