@@ -1,0 +1,1 @@
+tt_add_gtest(test_fw_supervisor SOURCES supervisor_test.cpp LIBS tt::firmware)
