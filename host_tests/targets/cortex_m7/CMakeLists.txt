@@ -20,3 +20,12 @@ add_test(NAME m7.no_heap_link_guard
   COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target m7_heap_violation)
 set_tests_properties(m7.no_heap_link_guard PROPERTIES LABELS "target;m7;guard" TIMEOUT 300
   PASS_REGULAR_EXPRESSION "undefined reference to `__wrap_(malloc|_Znwj|_Znaj)'")
+
+# 3. NMPC processor-in-the-loop image (float32 RTI controller, timing probes on SysTick).
+add_executable(m7_nmpc_pil nmpc_pil.cpp)
+target_link_libraries(m7_nmpc_pil PRIVATE tt::solver tt::board)
+tt_control_path(m7_nmpc_pil)
+tt_mcu_image(m7_nmpc_pil)
+add_test(NAME m7.nmpc_pil COMMAND m7_nmpc_pil)
+set_tests_properties(m7.nmpc_pil PROPERTIES LABELS "target;m7" TIMEOUT 300
+  FAIL_REGULAR_EXPRESSION "FAIL|FAULT")
