@@ -33,18 +33,23 @@ constexpr std::size_t uz(int i) noexcept { return static_cast<std::size_t>(i); }
 
 // ---- sparse products with A_k = I + a02 e0 e2' + a12 e1 e2' + a35 e3 e5' + a45 e4 e5' --------
 // (written out so that the structurally zero entries cost nothing)
-#define TT_APPLY_A(L, v, c)              \
-  do {                                   \
-    (v)(kXt, c) += (L).a02 * (v)(kTheta, c); \
-    (v)(kYt, c) += (L).a12 * (v)(kTheta, c); \
-    (v)(kXi, c) += (L).a35 * (v)(kPsi, c);   \
-    (v)(kYi, c) += (L).a45 * (v)(kPsi, c);   \
-  } while (false)
-#define TT_APPLY_AT(L, v, c)                                             \
-  do {                                                                   \
-    (v)(kTheta, c) += (L).a02 * (v)(kXt, c) + (L).a12 * (v)(kYt, c);     \
-    (v)(kPsi, c) += (L).a35 * (v)(kXi, c) + (L).a45 * (v)(kYi, c);       \
-  } while (false)
+namespace {
+
+template <typename Lin, typename M>
+inline void apply_a(const Lin& l, M& v, int c) noexcept {
+  v(kXt, c) += l.a02 * v(kTheta, c);
+  v(kYt, c) += l.a12 * v(kTheta, c);
+  v(kXi, c) += l.a35 * v(kPsi, c);
+  v(kYi, c) += l.a45 * v(kPsi, c);
+}
+
+template <typename Lin, typename M>
+inline void apply_at(const Lin& l, M& v, int c) noexcept {
+  v(kTheta, c) += l.a02 * v(kXt, c) + l.a12 * v(kYt, c);
+  v(kPsi, c) += l.a35 * v(kXi, c) + l.a45 * v(kYi, c);
+}
+
+}  // namespace
 
 template <typename S>
 Status Nmpc<S>::init(const NmpcSettings& st, const perf::CycleClock& clock) noexcept {
@@ -234,14 +239,14 @@ Status Nmpc<S>::condense() noexcept {
       InputJac<S>& g = gcol_[uz(k + 1)];
       g = gcol_[uz(k)];
       for (int c = 0; c < kNu; ++c) {
-        TT_APPLY_A(lin_[uz(k)], g, c);
+        apply_a(lin_[uz(k)], g, c);
       }
     }
     InputJac<S> lam = InputJac<S>::Zero();
     for (int m = kN; m >= 1; --m) {
       if (m < kN) {
         for (int c = 0; c < kNu; ++c) {
-          TT_APPLY_AT(lin_[uz(m)], lam, c);
+          apply_at(lin_[uz(m)], lam, c);
         }
       }
       if (m > j) {
@@ -370,7 +375,7 @@ Status Nmpc<S>::feedback(const State<S>& x0, const Params<S>& p, const StateRefs
   x_pred_.col(0) = x0;
   for (int k = 0; k < kN; ++k) {
     const StageLin& L = lin_[uz(k)];
-    TT_APPLY_A(L, d, 0);
+    apply_a(L, d, 0);
     d += L.c;
     d.noalias() += L.P * dp_;
     const int m = k + 1;
@@ -389,7 +394,7 @@ Status Nmpc<S>::feedback(const State<S>& x0, const Params<S>& p, const StateRefs
   State<S> lam = State<S>::Zero();
   for (int m = kN; m >= 1; --m) {
     if (m < kN) {
-      TT_APPLY_AT(lin_[uz(m)], lam, 0);
+      apply_at(lin_[uz(m)], lam, 0);
     }
     lam += h_[uz(m)];
     const int i = m - 1;
@@ -425,7 +430,7 @@ Status Nmpc<S>::feedback(const State<S>& x0, const Params<S>& p, const StateRefs
     const StageLin& L = lin_[uz(k)];
     const Input<S> du = dz_.template segment<kNu>(kNu * k);
     u_pred_.col(k) = (u_bar_.col(k) + du).cwiseMax(u_min_).cwiseMin(u_max_);
-    TT_APPLY_A(L, d, 0);
+    apply_a(L, d, 0);
     d += L.c;
     d.noalias() += L.P * dp_;
     d.noalias() += L.B * du;
@@ -499,9 +504,6 @@ S Nmpc<S>::trajectory_cost() const noexcept {
   }
   return j;
 }
-
-#undef TT_APPLY_A
-#undef TT_APPLY_AT
 
 template class Nmpc<float>;
 template class Nmpc<double>;
