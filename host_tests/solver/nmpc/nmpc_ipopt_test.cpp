@@ -362,6 +362,7 @@ TEST(NmpcIpoptOracle, ConvergedGaussNewtonMatchesIpopt) {
     }
     active_cases += nmpc.stats().active_bounds > 0 ? 1 : 0;
     const S cost_gn = simulate_cost(model, o, u_gn);
+    EXPECT_LT(std::abs(nmpc.trajectory_cost() - cost_gn), 1e-8 * std::max(1.0, cost_gn));
     // Ipopt.
     Ipopt::SmartPtr<OcpNlp> nlp = new OcpNlp(o, model);
     Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();

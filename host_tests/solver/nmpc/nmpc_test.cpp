@@ -28,6 +28,20 @@ TEST(NmpcClosedLoop, Figure8NominalSettlesBelowOneCentimetreOnStraights) {
 }
 
 
+// The geometry-derived variant (minus sign on the l-term) as controller and plant.
+TEST(NmpcClosedLoop, DerivedVariantAlsoSettlesOnStraights) {
+  test::LoopOptions opt;
+  opt.settings.variant = ModelVariant::kDerived;
+  const test::LoopLog log = test::run_closed_loop<float>(opt);
+  ASSERT_EQ(log.bad_status, 0);
+  EXPECT_TRUE(log.bounds_ok);
+  const double L = test::Figure8{}.segment(0).length;
+  const double straight = test::max_on_straights(log, 15.0, 3.0, L);
+  std::printf("derived variant (float): max tractor distance on straights %.5f m, mean on arcs %.5f m\n",
+              straight, test::mean_on_arcs(log));
+  EXPECT_LT(straight, 0.01);
+}
+
 // float32 (target) against float64 along the same closed-loop run (one lap).
 TEST(NmpcClosedLoop, Float32AgreesWithFloat64) {
   test::LoopOptions opt;

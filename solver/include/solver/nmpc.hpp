@@ -140,8 +140,8 @@ class Nmpc {
   [[nodiscard]] const Model<S>& model() const noexcept { return model_; }
   [[nodiscard]] bool initialised() const noexcept { return initialised_; }
 
-  /// Cost of the stored trajectory (s, u) at the references of the last feedback (nodes as in
-  /// the header comment; uses the shooting nodes, i.e. exact once defects are zero).
+  /// Cost (header convention) of the predicted trajectory of the last feedback (the linearised
+  /// expansion, exact once the shooting defects are zero) at that feedback's references.
   [[nodiscard]] S trajectory_cost() const noexcept;
 
  private:
