@@ -368,6 +368,17 @@ Status Nmpc<S>::feedback(const State<S>& x0, const Params<S>& p, const StateRefs
     return Status::kNaN;
   }
   timings_.qp.begin(clock_);
+  // Yaw branch: if x0's yaw is on another 2 pi branch than the trajectory (an estimator that
+  // wraps), move the trajectory's yaws onto x0's branch. The linearisation is 2 pi periodic in
+  // the yaws, so the prepared QP stays valid.
+  for (int a = 0; a < 2; ++a) {
+    const int idx = a == 0 ? kTheta : kPsi;
+    const S two_pi = static_cast<S>(2.0 * 3.14159265358979323846);
+    const S turns = std::round((x0(idx) - s_bar_(idx, 0)) / two_pi);
+    if (turns != S(0)) {
+      s_bar_.row(idx).array() += turns * two_pi;
+    }
+  }
   ds0_ = x0 - s_bar_.col(0);
   dp_ = p - p_lin_;
   // Forward: delta_{k+1} = A_k delta_k + c_k + P_k dp; weighted residuals h_k.

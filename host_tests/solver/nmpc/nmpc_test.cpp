@@ -208,6 +208,44 @@ TEST(Nmpc, SolvePathDoesNotAllocateAndIsDeterministic) {
             1e-5f);
 }
 
+// A 2 pi jump of the estimated yaws (with references on the same branch) changes nothing.
+TEST(Nmpc, YawBranchJumpOfTheEstimateIsAbsorbed) {
+  Nmpc<double> a;
+  Nmpc<double> b;
+  ASSERT_EQ(a.init(NmpcSettings{}), Status::kOk);
+  ASSERT_EQ(b.init(NmpcSettings{}), Status::kOk);
+  StateRefs<double> xref;
+  for (int k = 0; k <= kN; ++k) {
+    xref.col(k) << 0.2 * k, 0.5, 0.1, 0.2 * k - 2.4, 0.3, 0.1;
+  }
+  Params<double> p;
+  p << 1.0, 1.0, 1.0, 1.0, 0.0;
+  State<double> x0;
+  x0 << 0.0, 0.0, 0.1, -2.4, 0.0, 0.1;
+  Input<double> ua;
+  Input<double> ub;
+  const double two_pi = 2.0 * M_PI;
+  for (int n = 0; n < 6; ++n) {
+    ASSERT_EQ(a.prepare(), Status::kOk);
+    ASSERT_EQ(a.feedback(x0, p, xref, Input<double>::Zero(), ua), Status::kOk);
+    State<double> xw = x0;
+    StateRefs<double> rw = xref;
+    if (n >= 3) {  // from the 4th sample on, b's estimator reports yaws one turn up
+      xw(kTheta) += two_pi;
+      xw(kPsi) += two_pi;
+      rw.row(kTheta).array() += two_pi;
+      rw.row(kPsi).array() += two_pi;
+    }
+    ASSERT_EQ(b.prepare(), Status::kOk);
+    ASSERT_EQ(b.feedback(xw, p, rw, Input<double>::Zero(), ub), Status::kOk);
+    EXPECT_LT((ua - ub).cwiseAbs().maxCoeff(), 1e-9) << "sample " << n;
+    x0.head<2>() += Eigen::Vector2d(0.2, 0.0);
+    x0.segment<2>(kXi) += Eigen::Vector2d(0.2, 0.0);
+    xref.row(kXt).array() += 0.2;
+    xref.row(kXi).array() += 0.2;
+  }
+}
+
 // Optional soft state bounds: a y_t upper bound keeps the prediction from following a
 // reference beyond it (default: no state bounds).
 TEST(Nmpc, SoftStateBoundLimitsThePrediction) {

@@ -24,7 +24,9 @@
 //   * p (v, mu, kappa, eta, beta) is held constant over the horizon. prepare() linearises with
 //     the parameters of the previous feedback (or prepare(p_predicted)); feedback() corrects the
 //     shooting defects to first order with the parameter sensitivities dx+/dp.
-//   * yaws are unwrapped; x0 and xref must use the same branch as the previous call.
+//   * yaws are unwrapped (the figure-8 turns through +-230 deg); xref must be on x0's branch.
+//     If x0's yaw jumps by a multiple of 2 pi (a wrapping estimator), the stored trajectory is
+//     moved onto x0's branch (the linearisation is 2 pi periodic in the yaws).
 //   * optional soft state bounds x_min/x_max (default none): an exact quadratic penalty on the
 //     violation, linearised at the prepared trajectory (Gauss-Newton on the hinge residual).
 //
