@@ -62,11 +62,33 @@ class TrailerEkf {
     return Status::kOk;
   }
 
-  [[nodiscard]] Status update(const Measurement<S>& y, const MeasurementValid& mask) noexcept {
+  /// Measurement update; u_meas (the steering measured with this sample) feeds the
+  /// articulation identity theta - psi - beta = delta_i when settings.sigma_hitch > 0, as in
+  /// the MHE.
+  [[nodiscard]] Status update(const Measurement<S>& y, const MeasurementValid& mask,
+                              const Input<S>& u_meas) noexcept {
     if (!initialised_) {
       return Status::kNotInitialised;
     }
     const MeasurementValid m = mhe::sanitize(y, mask, settings_.max_abs_position, faults_);
+    if (settings_.sigma_hitch > S(0) && std::isfinite(u_meas(kDeltaI))) {
+      MheVec<S> h = MheVec<S>::Zero();
+      h(mhe::kSTheta) = S(1);
+      h(mhe::kSPsi) = S(-1);
+      h(mhe::kSBeta) = S(-1);
+      const S r2 = settings_.sigma_hitch * settings_.sigma_hitch +
+                   settings_.sigma_u(kDeltaI) * settings_.sigma_u(kDeltaI);
+      const S innov = u_meas(kDeltaI) - h.dot(s_);
+      const MheVec<S> ph = Sigma_ * h;
+      const S sden = h.dot(ph) + r2;
+      if (!(sden > S(0))) {
+        return Status::kNaN;
+      }
+      const MheVec<S> K = ph / sden;
+      s_ += K * innov;
+      Sigma_.noalias() -= K * ph.transpose();
+      Sigma_ = S(0.5) * (Sigma_ + Sigma_.transpose()).eval();
+    }
     for (int c = 0; c < mhe::kNy; ++c) {
       if (!m[static_cast<std::size_t>(c)]) {
         continue;

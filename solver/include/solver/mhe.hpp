@@ -93,7 +93,7 @@ class Mhe {
   static constexpr int kNodes = N + 1;
   static constexpr int kNz = 2 * N + mhe::kNs;  ///< condensed variables
   static constexpr int kZs = 2 * N;             ///< offset of s0 in z
-  static constexpr int kArrRows = mhe::kNs + mhe::kNy + kNu + mhe::kNs + mhe::kNs;  // 41
+  static constexpr int kArrRows = mhe::kNs + mhe::kNy + kNu + 1 + mhe::kNs + mhe::kNs;  // 42
   static constexpr int kArrCols = mhe::kNs + kNu + mhe::kNs + 1;                     // 25
 
   using VecZ = Eigen::Matrix<S, kNz, 1>;                       // kNz
@@ -270,6 +270,14 @@ class Mhe {
         x = xn;
         const Input<S> du = uk - win_.um.col(k - 1);
         c += weights_.wu2.dot(du.cwiseProduct(du));
+        if (k >= 2) {
+          const Input<S> dd = uk - it_.u.col(k - 2);
+          c += weights_.wd2.dot(dd.cwiseProduct(dd));
+        }
+      }
+      if (k < N && weights_.wh2 > S(0)) {
+        const S rh = x(kTheta) - x(kPsi) - it_.s0(mhe::kSBeta) - it_.u(1, k);
+        c += weights_.wh2 * rh * rh;
       }
       MheVec<S> sk = it_.s0;
       sk.template head<kNx>() = x;
@@ -458,6 +466,16 @@ class Mhe {
       M(r + c, cb) = -weights_.wu(c) * (u0(c) - win_.um(c, 0));
     }
     r += kNu;
+    // articulation identity at node 0
+    {
+      const S w = weights_.wh;
+      M(r, c0 + mhe::kSTheta) = w;
+      M(r, c0 + mhe::kSPsi) = -w;
+      M(r, c0 + mhe::kSBeta) = -w;
+      M(r, cu + 1) = -w;
+      M(r, cb) = -w * (s(mhe::kSTheta) - s(mhe::kSPsi) - s(mhe::kSBeta) - u0(1));
+    }
+    r += 1;
     // process model
     for (int i = 0; i < mhe::kNs; ++i) {
       const S w = weights_.wq(i);
@@ -586,6 +604,27 @@ class Mhe {
     }
   }
 
+  /// Articulation identity theta_k - psi_k - beta - delta_i,k = 0 as a weighted
+  /// pseudo-measurement (nodes 0..N-1, where the interval's input exists).
+  void add_hitch(int k, const SensRows& G, MatZ& H, VecZ& g) const noexcept {
+    if (weights_.wh2 == S(0)) {
+      return;
+    }
+    VecZ row = (G.row(kTheta) - G.row(kPsi)).transpose();
+    row(kZs + mhe::kSBeta) -= S(1);
+    row(2 * k + 1) -= S(1);
+    const S res = it_.xs(kTheta, k) - it_.xs(kPsi, k) - it_.s0(mhe::kSBeta) - it_.u(1, k);
+    const int ku = 2 * k + 2;
+    rank1(H, row, weights_.wh2, ku);
+    const S f = weights_.wh2 * res;
+    for (int j = 0; j < ku; ++j) {
+      g(j) += f * row(j);
+    }
+    for (int j = kZs; j < kNz; ++j) {
+      g(j) += f * row(j);
+    }
+  }
+
   /// Simulate the window from the iterate, propagate d x_k / d z, and build the Gauss-Newton
   /// Hessian (lower triangle) and gradient of every term except node N's measurements.
   void linearize() noexcept {
@@ -608,6 +647,23 @@ class Mhe {
         g(zi) += weights_.wu2(c) * (it_.u(c, j) - win_.um(c, j));
       }
     }
+    // optional steering-rate term (off by default)
+    for (int j = 0; j + 1 < N; ++j) {
+      for (int c = 0; c < kNu; ++c) {
+        const S w2 = weights_.wd2(c);
+        if (w2 == S(0)) {
+          continue;
+        }
+        const int a = 2 * j + c;
+        const int b = a + 2;
+        const S d = it_.u(c, j + 1) - it_.u(c, j);
+        H(a, a) += w2;
+        H(b, b) += w2;
+        H(b, a) -= w2;
+        g(a) -= w2 * d;
+        g(b) += w2 * d;
+      }
+    }
     // node 0
     SensRows& G = ws_.G;
     G.setZero();
@@ -616,6 +672,7 @@ class Mhe {
     }
     it_.xs.col(0) = it_.s0.template head<kNx>();
     add_node(0, win_.mask[0], G, 0, H, g, true);
+    add_hitch(0, G, H, g);
     Sensitivities<S> sens;
     for (int k = 1; k <= N; ++k) {
       const State<S> xk = it_.xs.col(k - 1);
@@ -646,6 +703,7 @@ class Mhe {
       }
       if (k < N) {
         add_node(k, win_.mask[static_cast<std::size_t>(k)], G, 2 * k, H, g, true);
+        add_hitch(k, G, H, g);
       }
     }
     ws_.GN = G;
@@ -807,7 +865,7 @@ class Mhe {
     SensRows G = SensRows::Zero();   // 6 x kNz  d x_k / d z (running)
     SensRows GN = SensRows::Zero();  // 6 x kNz  d x_N / d z
     Eigen::Matrix<S, kArrRows, kArrCols> arr =
-        Eigen::Matrix<S, kArrRows, kArrCols>::Zero();  // 41 x 25 arrival-cost QR
+        Eigen::Matrix<S, kArrRows, kArrCols>::Zero();  // 42 x 25 arrival-cost QR
   };
 
   MheSettings<S> settings_{};

@@ -119,6 +119,11 @@ struct MheSettings {
   ModelVariant variant = ModelVariant::kPaperEq1;
   Measurement<S> sigma_y;         ///< measurement std devs, y order
   Input<S> sigma_u;               ///< measured-input std devs
+  /// Std dev of the steering change per sample [rad]; <= 0 disables the term (the paper's cost).
+  Input<S> sigma_du;
+  /// Std dev [rad] of the articulation identity theta - psi = beta + delta_i (PAPER-NOTES 5)
+  /// used as a pseudo-measurement at nodes 0..N-1; <= 0 disables it (the paper's cost).
+  S sigma_hitch = S(0.0175);
   MheVec<S> sigma_init;           ///< initial arrival-cost std devs (paper's V_s), s order
   MheVec<S> sigma_process;        ///< per-sample random-walk std devs (arrival cost), s order
   MheVec<S> sigma_max;            ///< largest std dev the arrival cost may reach, s order
@@ -135,11 +140,12 @@ struct MheSettings {
     const S sp = S(mhe::kSigmaPos);
     sigma_y << sp, sp, sp, sp, S(mhe::kSigmaBeta), S(mhe::kSigmaV);
     sigma_u << S(mhe::kSigmaDelta), S(mhe::kSigmaDelta);
+    sigma_du << S(0), S(0);
     // V_s of the paper read as standard deviations (PAPER-NOTES 9), in s order.
     sigma_init << S(10), S(10), S(0.1), S(10), S(10), S(0.1), S(0.1), S(0.1745), S(0.25),
         S(0.25), S(0.25);
     // Per 0.2 s sample: positions, yaws, v, beta, mu, kappa, eta (docs/mhe.md).
-    sigma_process << S(0.02), S(0.02), S(0.01), S(0.02), S(0.02), S(0.01), S(0.02), S(0.02),
+    sigma_process << S(0.005), S(0.005), S(0.002), S(0.005), S(0.005), S(0.002), S(0.02), S(0.02),
         S(0.02), S(0.02), S(0.02);
     sigma_max << S(100), S(100), S(3), S(100), S(100), S(3), S(5), S(1), S(1), S(1), S(1);
   }
@@ -152,6 +158,9 @@ struct MheWeights {
   Measurement<S> wy2;  ///< 1/sigma_y^2
   Input<S> wu;         ///< 1/sigma_u
   Input<S> wu2;        ///< 1/sigma_u^2
+  Input<S> wd2;        ///< 1/sigma_du^2 (0 when disabled)
+  S wh = S(0);         ///< 1/sigma_hitch (0 when disabled)
+  S wh2 = S(0);
   MheVec<S> wq;        ///< 1/sigma_process
   MheVec<S> wmin;      ///< 1/sigma_max (information floor)
   MheVec<S> winit;     ///< 1/sigma_init
@@ -160,6 +169,11 @@ struct MheWeights {
     wy2 = wy.cwiseProduct(wy);
     wu = s.sigma_u.cwiseInverse();
     wu2 = wu.cwiseProduct(wu);
+    for (int c = 0; c < kNu; ++c) {
+      wd2(c) = s.sigma_du(c) > S(0) ? S(1) / (s.sigma_du(c) * s.sigma_du(c)) : S(0);
+    }
+    wh = s.sigma_hitch > S(0) ? S(1) / s.sigma_hitch : S(0);
+    wh2 = wh * wh;
     wq = s.sigma_process.cwiseInverse();
     wmin = s.sigma_max.cwiseInverse();
     winit = s.sigma_init.cwiseInverse();
