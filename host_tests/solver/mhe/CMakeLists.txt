@@ -6,3 +6,13 @@ tt_add_gtest(test_solver_mhe_accuracy
   SOURCES mhe_accuracy_test.cpp
   LIBS tt::solver
   LABELS long)
+
+# Oracle: the same window problem solved by Ipopt (host only; Debian coinor-libipopt-dev).
+if(TT_IS_HOST)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)  # keeps its -DHAVE_CSTDDEF
+  tt_add_gtest(test_solver_mhe_ipopt
+    SOURCES mhe_ipopt_test.cpp
+    LIBS tt::solver PkgConfig::IPOPT
+    LABELS oracle)
+endif()
