@@ -16,6 +16,12 @@ else()
   set(_sim_sources ${_board_sim_dir}/gnss_encoder.cpp ${_board_sim_dir}/gnss_sim.cpp)
 endif()
 
+tt_add_gtest(test_drivers_gnss
+  SOURCES ring_buffer_test.cpp nmea_test.cpp binary_test.cpp stream_parser_test.cpp geodesy_test.cpp
+          gnss_driver_test.cpp ${_sim_sources}
+  LIBS tt::drivers ${_sim_libs})
+target_include_directories(test_drivers_gnss PRIVATE ${_board_sim_dir})
+
 tt_add_gtest(test_drivers_gnss_captures
   SOURCES captures_test.cpp
   LIBS tt::drivers)

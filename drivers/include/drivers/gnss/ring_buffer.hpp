@@ -39,8 +39,12 @@ class ByteRing {
     *len = fs < to_end ? fs : to_end;
     return &buf_[tail];
   }
-  /// Account for `n` bytes written through write_span() (clamped to the free space).
-  void commit(std::size_t n) noexcept { count_ += (n < free_space() ? n : free_space()); }
+  /// Account for `n` bytes written through write_span() (clamped to that contiguous span).
+  void commit(std::size_t n) noexcept {
+    std::size_t span = 0U;
+    static_cast<void>(write_span(&span));
+    count_ += (n < span ? n : span);
+  }
 
   /// Byte at offset `i` from the oldest byte; 0 when i >= size() (callers check size first).
   [[nodiscard]] std::uint8_t peek(std::size_t i) const noexcept {

@@ -1,0 +1,66 @@
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <vector>
+
+#include "drivers/gnss/ring_buffer.hpp"
+
+namespace tt::drivers::gnss {
+namespace {
+
+TEST(ByteRing, PushPeekDiscardAcrossTheWrap) {
+  ByteRing<16> r;
+  std::vector<std::uint8_t> d(12);
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    d[i] = static_cast<std::uint8_t>(i);
+  }
+  EXPECT_EQ(r.push(d.data(), d.size()), 12U);
+  r.discard(10U);
+  EXPECT_EQ(r.size(), 2U);
+  EXPECT_EQ(r.push(d.data(), d.size()), 12U);  // wraps
+  EXPECT_EQ(r.size(), 14U);
+  EXPECT_EQ(r.peek(0U), 10U);
+  EXPECT_EQ(r.peek(2U), 0U);
+  EXPECT_EQ(r.peek(13U), 11U);
+  EXPECT_EQ(r.peek(14U), 0U);  // beyond size
+  const std::uint8_t* p[2];
+  std::size_t l[2];
+  ASSERT_EQ(r.spans(0U, 14U, p, l), 2U);
+  EXPECT_EQ(l[0] + l[1], 14U);
+  EXPECT_EQ(p[0][0], 10U);
+  EXPECT_EQ(p[1][l[1] - 1U], 11U);
+  std::uint8_t out[14];
+  EXPECT_EQ(r.copy_out(0U, out, 14U), 14U);
+  EXPECT_EQ(out[2], 0U);
+  EXPECT_EQ(out[13], 11U);
+}
+
+TEST(ByteRing, OverflowIsReportedByTheReturnValue) {
+  ByteRing<16> r;
+  std::vector<std::uint8_t> d(20, 0xAAU);
+  EXPECT_EQ(r.push(d.data(), d.size()), 16U);
+  EXPECT_TRUE(r.full());
+  EXPECT_EQ(r.push(d.data(), 1U), 0U);
+  r.discard(100U);  // clamped
+  EXPECT_TRUE(r.empty());
+}
+
+TEST(ByteRing, WriteSpanAndCommit) {
+  ByteRing<16> r;
+  std::vector<std::uint8_t> d(10, 1U);
+  EXPECT_EQ(r.push(d.data(), 10U), 10U);
+  r.discard(8U);
+  std::size_t len = 0U;
+  std::uint8_t* w = r.write_span(&len);
+  EXPECT_EQ(len, 6U);  // contiguous up to the end of storage
+  w[0] = 7U;
+  r.commit(1U);
+  EXPECT_EQ(r.peek(2U), 7U);
+  w = r.write_span(&len);
+  EXPECT_EQ(len, 5U);
+  r.commit(100U);  // clamped to the contiguous span
+  EXPECT_EQ(r.size(), 8U);
+}
+
+}  // namespace
+}  // namespace tt::drivers::gnss
