@@ -28,3 +28,7 @@ tt_add_gtest(test_drivers_gnss_captures
 target_include_directories(test_drivers_gnss_captures PRIVATE ${_board_sim_dir})
 target_compile_definitions(test_drivers_gnss_captures PRIVATE TT_GNSS_DATA_DIR="${TT_GNSS_DATA_DIR}")
 
+tt_add_gtest(test_drivers_gnss_sim
+  SOURCES gnss_sim_test.cpp ${_sim_sources}
+  LIBS tt::drivers ${_sim_libs})
+target_include_directories(test_drivers_gnss_sim PRIVATE ${_board_sim_dir})
