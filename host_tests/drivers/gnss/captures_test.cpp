@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "alloc_guard.hpp"
 #include "drivers/gnss/geodesy.hpp"
 #include "gnss_capture.hpp"
 #include "gnss_test_util.hpp"
@@ -483,6 +484,27 @@ TEST(GnssCaptures, SbfMixerMosaicH) {
   std::printf("[capture] sbfmixer_mosaicH_log_0000.sbf: %zu PVTGeodetic, %u blocks skipped as unknown\n",
               count_kind(d, MessageKind::kPvtGeodetic), d.stats.sbf.unknown);
   expect_chunk_invariant(bytes, d);
+}
+
+TEST(GnssCaptures, DecodingARealCaptureDoesNotAllocate) {
+  const auto bytes = load("sbfmixer_mosaicH_log_0000.sbf", false);
+  ASSERT_FALSE(bytes.empty());
+  static GnssRing ring;
+  StreamParser parser;
+  std::size_t n = 0U;
+  {
+    tt::test::AllocGuard guard;
+    std::size_t off = 0U;
+    for (std::size_t pass = 0U; pass < bytes.size() && off < bytes.size(); ++pass) {
+      off += ring.push(bytes.data() + off, bytes.size() - off);
+      Message m;
+      while (parser.next(ring, m) == ParseStatus::kMessage) {
+        ++n;
+      }
+    }
+    EXPECT_EQ(guard.allocations(), 0U);
+  }
+  EXPECT_EQ(n, 12U);
 }
 
 TEST(GnssCaptures, AllCapturesConcatenatedIntoOneMixedStream) {

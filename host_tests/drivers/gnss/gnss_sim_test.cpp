@@ -7,6 +7,7 @@
 #include <cmath>
 #include <vector>
 
+#include "alloc_guard.hpp"
 #include "drivers/gnss/gnss_driver.hpp"
 #include "gnss_sim.hpp"
 
@@ -117,6 +118,22 @@ TEST(GnssSim, NoiselessTruthIsReproducedToMillimetres) {
   const SimRun r = run_protocol(GnssProtocol::kSbf, 0.0, 0.0, 0U, FixQuality::kRtkFixed);
   EXPECT_EQ(r.decoded, 300U);
   EXPECT_LT(r.max_enu_err_m, 1e-3);  // float32 ENU within 30 m of the origin
+}
+
+TEST(GnssSim, DriverPollOnTheSimulatedUartDoesNotAllocate) {
+  GnssSimConfig cfg;
+  cfg.origin = Geodetic{52.2345, 5.6789, 12.0};
+  cfg.protocol = GnssProtocol::kUbx;
+  GnssStreamGenerator gen(cfg, circle);
+  SimUart uart(0U);
+  uart.push(gen.run(0.0, 2.0, 0.2));  // bytes generated before the guard is armed
+  static GnssDriver drv(uart, GnssConfig{});
+  {
+    tt::test::AllocGuard guard;
+    drv.poll(0U);
+    EXPECT_EQ(guard.allocations(), 0U);
+  }
+  EXPECT_EQ(drv.latest(0U).sequence, 10U);
 }
 
 TEST(GnssSim, UartOverrunLosesBytesTheParserRecovers) {
