@@ -2,6 +2,7 @@
 // the RTK-fixed SBF epochs that no shared capture holds.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -94,12 +95,14 @@ TEST(Ubx, WrongLengthOutOfRangeAndUnknown) {
   const GnssFix f = sample_fix(FixQuality::kRtkFixed);
   Bytes b = board::sim::ubx_nav_pvt(f, 1000U);
   EXPECT_EQ(decode_ubx(b[2], b[3], b.data() + 6, 91U, m), DecodeStatus::kBadLength);
-  Bytes bad = b;
+  ASSERT_EQ(b.size(), 100U);
+  std::uint8_t bad[100];
+  std::copy(b.begin(), b.end(), bad);
   bad[6 + 31] = 0x7FU;  // lat far beyond 90 deg
-  EXPECT_EQ(decode_ubx(bad[2], bad[3], bad.data() + 6, 92U, m), DecodeStatus::kFieldError);
-  bad = b;
+  EXPECT_EQ(decode_ubx(bad[2], bad[3], bad + 6, 92U, m), DecodeStatus::kFieldError);
+  std::copy(b.begin(), b.end(), bad);
   bad[6 + 6] = 13U;  // month 13
-  EXPECT_EQ(decode_ubx(bad[2], bad[3], bad.data() + 6, 92U, m), DecodeStatus::kFieldError);
+  EXPECT_EQ(decode_ubx(bad[2], bad[3], bad + 6, 92U, m), DecodeStatus::kFieldError);
   EXPECT_EQ(decode_ubx(0x01U, 0x35U, b.data() + 6, 92U, m), DecodeStatus::kUnknown);
 }
 
