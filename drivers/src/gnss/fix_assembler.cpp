@@ -68,7 +68,13 @@ ApplyResult FixAssembler::apply(const Message& m, std::uint64_t now_us) noexcept
   switch (m.kind) {
     case MessageKind::kGga: {
       GnssFix n = f;
-      if (same_utc(f) && fix_.source == Source::kNmeaRmc) {  // RMC of this epoch came first
+      if (pending_gst_ && gst_.time.utc_valid && f.time.utc_valid &&
+          gst_.time.utc_ms_of_day == f.time.utc_ms_of_day) {
+        copy_accuracy(gst_, n);
+      }
+      pending_gst_ = false;
+      if (same_utc(f) && fix_.source == Source::kNmeaRmc) {
+        // RMC of this epoch came first: GGA (quality, height) completes it, same epoch.
         n.time.date_valid = fix_.time.date_valid;
         n.time.year = fix_.time.year;
         n.time.month = fix_.time.month;
@@ -76,12 +82,10 @@ ApplyResult FixAssembler::apply(const Message& m, std::uint64_t now_us) noexcept
         n.velocity_valid = fix_.velocity_valid;
         n.speed_mps = fix_.speed_mps;
         n.course_deg = fix_.course_deg;
+        fix_ = n;
+        update_enu();
+        return ApplyResult::kUpdated;
       }
-      if (pending_gst_ && gst_.time.utc_valid && f.time.utc_valid &&
-          gst_.time.utc_ms_of_day == f.time.utc_ms_of_day) {
-        copy_accuracy(gst_, n);
-      }
-      pending_gst_ = false;
       return publish(n, now_us);
     }
     case MessageKind::kRmc:

@@ -71,6 +71,30 @@ TEST(GnssDriver, PublishesOneFixPerEpochWithTimeAndAge) {
   EXPECT_EQ(drv.stats().fixes, 2U);
 }
 
+TEST(GnssDriver, RmcBeforeGgaIsStillOneEpoch) {
+  ScriptUart uart;
+  GnssDriver drv(uart, GnssConfig{});
+  uart.load(kRmc1 + kGga1);
+  drv.poll(0U);
+  const GnssSample s = drv.latest(0U);
+  EXPECT_EQ(s.sequence, 1U);
+  EXPECT_EQ(s.fix.source, Source::kNmeaGga);
+  EXPECT_EQ(s.fix.quality, FixQuality::kRtkFixed);
+  EXPECT_TRUE(s.fix.time.date_valid);
+  EXPECT_TRUE(s.fix.height_valid);
+}
+
+TEST(GnssDriver, GstBeforeGgaAddsAccuracy) {
+  ScriptUart uart;
+  GnssDriver drv(uart, GnssConfig{});
+  uart.load(board::sim::nmea_sentence("GNGST,133859.80,0.5,0.1,0.1,0.0,0.012,0.011,0.020") + kGga1);
+  drv.poll(0U);
+  const GnssSample s = drv.latest(0U);
+  ASSERT_TRUE(s.fix.accuracy_valid);
+  EXPECT_FLOAT_EQ(s.fix.sigma_north_m, 0.012F);
+  EXPECT_FLOAT_EQ(s.fix.sigma_up_m, 0.020F);
+}
+
 TEST(GnssDriver, ConfiguredOriginAndEnu) {
   ScriptUart uart;
   GnssConfig cfg;
