@@ -23,8 +23,8 @@ tt_add_gtest(test_drivers_gnss
 target_include_directories(test_drivers_gnss PRIVATE ${_board_sim_dir})
 
 tt_add_gtest(test_drivers_gnss_captures
-  SOURCES captures_test.cpp
-  LIBS tt::drivers)
+  SOURCES captures_test.cpp ${_sim_sources}
+  LIBS tt::drivers ${_sim_libs})
 target_include_directories(test_drivers_gnss_captures PRIVATE ${_board_sim_dir})
 target_compile_definitions(test_drivers_gnss_captures PRIVATE TT_GNSS_DATA_DIR="${TT_GNSS_DATA_DIR}")
 

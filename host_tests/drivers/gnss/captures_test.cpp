@@ -16,6 +16,7 @@
 #include "alloc_guard.hpp"
 #include "drivers/gnss/geodesy.hpp"
 #include "gnss_capture.hpp"
+#include "gnss_encoder.hpp"
 #include "gnss_test_util.hpp"
 
 #ifndef TT_GNSS_DATA_DIR
@@ -216,6 +217,45 @@ void expect_chunk_invariant(const std::vector<std::uint8_t>& bytes, const Decode
   }
 }
 
+/// Exactness at the receiver's own resolution: every decoded GGA latitude/longitude, printed
+/// again with as many decimals of minutes as the receiver used, gives back its digits.
+std::size_t expect_gga_digits_round_trip(const std::vector<std::uint8_t>& bytes, const Decoded& d) {
+  std::vector<const GnssFix*> fixes;
+  for (const Message& m : d.messages) {
+    if (m.kind == MessageKind::kGga && m.fix.position_valid) {
+      fixes.push_back(&m.fix);
+    }
+  }
+  const std::string text(bytes.begin(), bytes.end());
+  std::size_t k = 0U;
+  std::size_t checked = 0U;
+  for (std::size_t p = text.find("GGA,"); p != std::string::npos; p = text.find("GGA,", p + 1U)) {
+    const std::size_t eol = text.find('\n', p);
+    std::vector<std::string> f;
+    std::size_t a = p;
+    for (std::size_t b = text.find_first_of(",*", a); b != std::string::npos && b < eol;
+         b = text.find_first_of(",*", a)) {
+      f.push_back(text.substr(a, b - a));
+      a = b + 1U;
+    }
+    if (f.size() < 7U || f[6].empty() || f[6] == "0" || f[2].empty()) {
+      continue;  // no fix in this sentence
+    }
+    if (k >= fixes.size()) {
+      ADD_FAILURE() << "more GGA fixes in the text than decoded";
+      break;
+    }
+    const GnssFix& fx = *fixes[k++];
+    const auto decimals = [](const std::string& v) { return static_cast<int>(v.size() - v.find('.') - 1U); };
+    const auto deg_digits = [](const std::string& v) { return static_cast<int>(v.find('.')) - 2; };
+    EXPECT_EQ(board::sim::nmea_angle(std::fabs(fx.lat_deg), deg_digits(f[2]), decimals(f[2])), f[2]);
+    EXPECT_EQ(board::sim::nmea_angle(std::fabs(fx.lon_deg), deg_digits(f[4]), decimals(f[4])), f[4]);
+    ++checked;
+  }
+  EXPECT_EQ(checked, fixes.size());
+  return checked;
+}
+
 TEST(GnssCaptures, DataDirectoryIsPresent) {
   std::ifstream readme(data_path("README.md"));
   ASSERT_TRUE(readme.good()) << "shared GNSS data not found at " << TT_GNSS_DATA_DIR
@@ -249,6 +289,7 @@ TEST(GnssCaptures, TrimbleNmeaRtk) {
   EXPECT_EQ(gga.matched, gga.expected);
   EXPECT_EQ(rmc.matched, rmc.expected);
   report("nmea-rtk.log (GGA)", d, gga);
+  EXPECT_EQ(expect_gga_digits_round_trip(bytes, d), 122U);
   expect_chunk_invariant(bytes, d);
 }
 
@@ -279,6 +320,7 @@ TEST(GnssCaptures, SeptentrioPolarx2Nmea) {
   EXPECT_GE(c.expected, 5U);  // gpsd reports each epoch several times
   EXPECT_EQ(c.matched, c.expected);
   report("polarx2.log (GGA)", d, c);
+  EXPECT_EQ(expect_gga_digits_round_trip(bytes, d), 5U);
   expect_chunk_invariant(bytes, d);
 }
 
@@ -305,6 +347,7 @@ TEST(GnssCaptures, HemisphereNmeaWithEmptyFields) {
   EXPECT_EQ(c.expected, 19U);
   EXPECT_EQ(c.matched, c.expected);
   report("hemi.log (GGA)", d, c);
+  EXPECT_GT(expect_gga_digits_round_trip(bytes, d), 19U);
   expect_chunk_invariant(bytes, d);
 }
 
