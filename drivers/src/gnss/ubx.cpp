@@ -18,16 +18,31 @@ constexpr std::uint32_t kMsPerWeek = 604800000U;
 constexpr std::int32_t kMaxLat = 900000000;   // 1e-7 deg
 constexpr std::int32_t kMaxLon = 1800000000;  // 1e-7 deg
 
+/// iTOW [ms] into the message; false when beyond one week.
+bool set_itow(std::uint32_t itow, Message& m) noexcept {
+  if (itow >= kMsPerWeek) {
+    return false;
+  }
+  m.ubx_itow_ms = itow;
+  m.fix.time.gps_tow_ms = itow;
+  m.fix.time.gps_tow_valid = true;
+  return true;
+}
+
+/// Horizontal (split evenly over north/east) and vertical accuracy estimates [m].
+void set_accuracy(double h_acc_m, double v_acc_m, GnssFix& fix) noexcept {
+  fix.sigma_north_m = static_cast<float>(h_acc_m * 0.7071067811865476);
+  fix.sigma_east_m = fix.sigma_north_m;
+  fix.sigma_up_m = static_cast<float>(v_acc_m);
+  fix.accuracy_valid = true;
+}
+
 DecodeStatus decode_nav_pvt(const std::uint8_t* p, Message& m) noexcept {
   GnssFix& fix = m.fix;
   fix.source = Source::kUbxNavPvt;
-  const std::uint32_t itow = le::u32(p + 0);
-  if (itow >= kMsPerWeek) {
+  if (!set_itow(le::u32(p + 0), m)) {
     return DecodeStatus::kFieldError;
   }
-  m.ubx_itow_ms = itow;
-  fix.time.gps_tow_ms = itow;
-  fix.time.gps_tow_valid = true;
   const std::uint16_t year = le::u16(p + 4);
   const std::uint8_t month = p[6];
   const std::uint8_t day = p[7];
@@ -91,12 +106,7 @@ DecodeStatus decode_nav_pvt(const std::uint8_t* p, Message& m) noexcept {
     fix.height_valid = true;
     fix.msl_valid = true;
   }
-  const double h_acc = static_cast<double>(le::u32(p + 40)) * 1.0e-3;
-  const double v_acc = static_cast<double>(le::u32(p + 44)) * 1.0e-3;
-  fix.sigma_north_m = static_cast<float>(h_acc * 0.7071067811865476);  // hAcc is horizontal: split evenly
-  fix.sigma_east_m = fix.sigma_north_m;
-  fix.sigma_up_m = static_cast<float>(v_acc);
-  fix.accuracy_valid = true;
+  set_accuracy(static_cast<double>(le::u32(p + 40)) * 1.0e-3, static_cast<double>(le::u32(p + 44)) * 1.0e-3, fix);
   const std::int32_t g_speed = le::i32(p + 60);   // mm/s
   const std::int32_t head_mot = le::i32(p + 64);  // 1e-5 deg
   if (g_speed >= 0) {
@@ -111,13 +121,9 @@ DecodeStatus decode_nav_hpposllh(const std::uint8_t* p, Message& m) noexcept {
   GnssFix& fix = m.fix;
   fix.source = Source::kUbxNavHpposllh;
   const std::uint8_t flags = p[3];
-  const std::uint32_t itow = le::u32(p + 4);
-  if (itow >= kMsPerWeek) {
+  if (!set_itow(le::u32(p + 4), m)) {
     return DecodeStatus::kFieldError;
   }
-  m.ubx_itow_ms = itow;
-  fix.time.gps_tow_ms = itow;
-  fix.time.gps_tow_valid = true;
   const std::int32_t lon = le::i32(p + 8);
   const std::int32_t lat = le::i32(p + 12);
   const std::int8_t lon_hp = le::i8(p + 24);
@@ -142,12 +148,7 @@ DecodeStatus decode_nav_hpposllh(const std::uint8_t* p, Message& m) noexcept {
   fix.height_msl_m = static_cast<double>(static_cast<std::int64_t>(le::i32(p + 20)) * 10 + msl_hp) * 1.0e-4;
   fix.height_valid = true;
   fix.msl_valid = true;
-  const double h_acc = static_cast<double>(le::u32(p + 28)) * 1.0e-4;
-  const double v_acc = static_cast<double>(le::u32(p + 32)) * 1.0e-4;
-  fix.sigma_north_m = static_cast<float>(h_acc * 0.7071067811865476);
-  fix.sigma_east_m = fix.sigma_north_m;
-  fix.sigma_up_m = static_cast<float>(v_acc);
-  fix.accuracy_valid = true;
+  set_accuracy(static_cast<double>(le::u32(p + 28)) * 1.0e-4, static_cast<double>(le::u32(p + 32)) * 1.0e-4, fix);
   return DecodeStatus::kOk;
 }
 

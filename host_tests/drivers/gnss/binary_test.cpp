@@ -17,36 +17,7 @@ namespace {
 using board::sim::Bytes;
 using test::decode_stream;
 
-GnssFix sample_fix(FixQuality q) {
-  GnssFix f;
-  f.quality = q;
-  f.position_valid = true;
-  f.lat_deg = 50.8671234567;
-  f.lon_deg = -4.1234567891;
-  f.height_m = 123.4567;
-  f.height_msl_m = 70.1234;
-  f.height_valid = true;
-  f.msl_valid = true;
-  f.num_sv = 21U;
-  f.time.utc_valid = true;
-  f.time.utc_ms_of_day = 45296200U;  // 12:34:56.200
-  f.time.date_valid = true;
-  f.time.year = 2025U;
-  f.time.month = 6U;
-  f.time.day = 30U;
-  f.time.gps_tow_valid = true;
-  f.time.gps_tow_ms = 131714200U;
-  f.time.gps_week_valid = true;
-  f.time.gps_week = 2373U;
-  f.velocity_valid = true;
-  f.speed_mps = 1.25F;
-  f.course_deg = 90.0F;
-  f.accuracy_valid = true;
-  f.sigma_north_m = 0.014F;
-  f.sigma_east_m = 0.014F;
-  f.sigma_up_m = 0.02F;
-  return f;
-}
+GnssFix sample_fix(FixQuality q) { return test::full_fix(q, 50.8671234567, -4.1234567891, 123.4567); }
 
 DecodeStatus decode_ubx_frame(const Bytes& b, Message& m) {
   return decode_ubx(b[2], b[3], b.data() + 6, b.size() - 8U, m);
@@ -127,7 +98,7 @@ TEST(Sbf, RtkFixedAndFloatPvtGeodeticAllRevisions) {
       EXPECT_DOUBLE_EQ(m.fix.lat_deg, f.lat_deg);  // float64 radians round trip
       EXPECT_DOUBLE_EQ(m.fix.lon_deg, f.lon_deg);
       EXPECT_DOUBLE_EQ(m.fix.height_m, f.height_m);
-      EXPECT_NEAR(m.fix.height_msl_m, f.height_msl_m, 1e-4);
+      EXPECT_NEAR(m.fix.height_msl_m, f.height_msl_m, 1e-4);  // float32 undulation
       EXPECT_EQ(m.fix.time.gps_week, 2373U);
       EXPECT_EQ(m.fix.time.gps_tow_ms, f.time.gps_tow_ms);
       EXPECT_EQ(m.fix.accuracy_valid, rev >= 2U) << "HAccuracy/VAccuracy exist from revision 2";

@@ -24,28 +24,7 @@ using test::to_bytes;
 const std::string kGga = "$GNGGA,133859.90,4134.50180209,N,09345.03586633,W,4,19,0.7,280.828,M,-31.442,M,5.9,0002*63\r\n";
 const std::string kHdt = "$GPHDT,274.07,T*03\r\n";
 
-GnssFix fix_rtk() {
-  GnssFix f;
-  f.quality = FixQuality::kRtkFixed;
-  f.position_valid = true;
-  f.lat_deg = 47.1290927;
-  f.lon_deg = 15.2120432;
-  f.height_m = 869.218;
-  f.height_msl_m = 826.56;
-  f.height_valid = true;
-  f.msl_valid = true;
-  f.time.utc_valid = true;
-  f.time.utc_ms_of_day = 39865000U;
-  f.time.date_valid = true;
-  f.time.year = 2022U;
-  f.time.month = 10U;
-  f.time.day = 11U;
-  f.time.gps_tow_valid = true;
-  f.time.gps_tow_ms = 212683000U;
-  f.time.gps_week_valid = true;
-  f.time.gps_week = 2231U;
-  return f;
-}
+GnssFix fix_rtk() { return test::full_fix(FixQuality::kRtkFixed, 47.1290927, 15.2120432, 869.218); }
 
 Bytes cat(std::initializer_list<Bytes> parts) {
   Bytes out;
