@@ -1,3 +1,5 @@
+// MISRA-DEV DEV-GNSS-01: this whole file computes in float64 (geodetic and ECEF coordinates);
+// only LocalFrame::to_enu(const Geodetic&) narrows its result to float32 metres.
 #include "drivers/gnss/geodesy.hpp"
 
 #include <cmath>

@@ -41,7 +41,7 @@ struct Enu {
 [[nodiscard]] bool geodetic_in_range(const Geodetic& g) noexcept;
 
 /// ENU frame about an origin. Until an origin is set, valid() is false and to_enu() returns 0.
-class LocalFrame {
+class LocalFrame {  // MISRA-DEV DEV-GNSS-01 float64 origin and rotation
  public:
   /// Set the origin; false (frame unchanged) when it is out of range.
   [[nodiscard]] bool set_origin(const Geodetic& origin) noexcept;
