@@ -8,15 +8,17 @@ void GnssDriver::drain(std::uint64_t now_us) noexcept {
   Message m;
   for (std::size_t i = 0U; i < kMaxMessagesPerRead; ++i) {
     if (parser_.next(ring_, m) != ParseStatus::kMessage) {
-      break;
+      if (ring_.full()) {
+        // A full ring the parser cannot consume: impossible with frames <= capacity; kept as a
+        // defensive measure so the driver can never stall. One byte is given up and counted.
+        ring_.discard(1U);
+        count(ring_overflow_);
+      }
+      return;
     }
     static_cast<void>(fixes_.apply(m, now_us));
   }
-  if (ring_.full()) {
-    // Cannot happen with frames <= capacity; defensive: make room rather than stall.
-    ring_.discard(1U);
-    count(ring_overflow_);
-  }
+  // Message budget used up: the rest stays in the ring for the next call.
 }
 
 void GnssDriver::poll(std::uint64_t now_us) noexcept {

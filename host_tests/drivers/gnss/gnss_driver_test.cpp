@@ -188,6 +188,24 @@ TEST(GnssDriver, PollIsBoundedAndAllocationFree) {
   EXPECT_EQ(drv.stats().faults(), 0U);
 }
 
+TEST(GnssDriver, AFullRingOfSmallMessagesIsNotAnOverflow) {
+  ScriptUart uart;
+  uart.chunk = 100000U;
+  std::string many;
+  const std::string hdt = "$GPHDT,274.07,T*03\r\n";  // 20 bytes: 204 fill the ring
+  for (int i = 0; i < 400; ++i) {
+    many += hdt;
+  }
+  uart.load(kGga1 + many);
+  GnssDriver drv(uart, GnssConfig{});
+  for (int p = 0; p < 10; ++p) {
+    drv.poll(static_cast<std::uint64_t>(p));
+  }
+  EXPECT_EQ(drv.stats().nmea.decoded, 401U);
+  EXPECT_EQ(drv.stats().ring_overflow, 0U);
+  EXPECT_EQ(drv.stats().faults(), 0U);
+}
+
 TEST(GnssDriver, FeedWithoutUart) {
   ScriptUart uart;
   GnssDriver drv(uart, GnssConfig{});
