@@ -1,5 +1,6 @@
 #include "gnss_encoder.hpp"
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -46,9 +47,9 @@ void put_f64(Bytes& b, double v) {
 
 /// Fixed-point text of v with `decimals` decimals.
 std::string fmt_fixed(int decimals, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
+  std::array<char, 64> buf{};
+  static_cast<void>(std::snprintf(buf.data(), buf.size(), "%.*f", decimals, v));
+  return std::string(buf.data());
 }
 
 std::string nmea_time(const GnssFix& f) {
@@ -56,10 +57,10 @@ std::string nmea_time(const GnssFix& f) {
     return "";
   }
   const std::uint32_t ms = f.time.utc_ms_of_day;
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%02u%02u%02u.%02u", ms / 3600000U, (ms / 60000U) % 60U, (ms / 1000U) % 60U,
-                (ms % 1000U) / 10U);
-  return buf;
+  std::array<char, 32> buf{};
+  static_cast<void>(std::snprintf(buf.data(), buf.size(), "%02u%02u%02u.%02u", ms / 3600000U, (ms / 60000U) % 60U, (ms / 1000U) % 60U,
+                                  (ms % 1000U) / 10U));
+  return std::string(buf.data());
 }
 
 std::string lat_lon(const GnssFix& f, int decimals) {
@@ -83,9 +84,9 @@ std::uint8_t nmea_checksum(const std::string& body) {
 }
 
 std::string nmea_sentence(const std::string& body) {
-  char cs[8];
-  std::snprintf(cs, sizeof cs, "*%02X\r\n", nmea_checksum(body));
-  return "$" + body + cs;
+  std::array<char, 8> cs{};
+  static_cast<void>(std::snprintf(cs.data(), cs.size(), "*%02X\r\n", nmea_checksum(body)));
+  return "$" + body + cs.data();
 }
 
 std::string nmea_angle(double deg_abs, int deg_digits, int decimals) {
@@ -95,10 +96,10 @@ std::string nmea_angle(double deg_abs, int deg_digits, int decimals) {
   const long long deg = total / per_deg;
   const long long min_scaled = total % per_deg;
   const auto iscale = static_cast<long long>(std::llround(scale));
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%0*lld%02lld.%0*lld", deg_digits, deg, min_scaled / iscale, decimals,
-                min_scaled % iscale);
-  return buf;
+  std::array<char, 64> buf{};
+  static_cast<void>(std::snprintf(buf.data(), buf.size(), "%0*lld%02lld.%0*lld", deg_digits, deg, min_scaled / iscale, decimals,
+                                  min_scaled % iscale));
+  return std::string(buf.data());
 }
 
 int gga_quality_code(FixQuality q) {
@@ -149,9 +150,9 @@ std::string nmea_gga(const GnssFix& f, const char* talker, int decimals) {
 
 std::string nmea_rmc(const GnssFix& f, const char* talker, int decimals) {
   const bool ok = f.position_valid && f.quality != FixQuality::kNone;
-  char date[16] = "";
+  std::array<char, 16> date{};
   if (f.time.date_valid) {
-    std::snprintf(date, sizeof date, "%02u%02u%02u", f.time.day, f.time.month, f.time.year % 100U);
+    static_cast<void>(std::snprintf(date.data(), date.size(), "%02u%02u%02u", f.time.day, f.time.month, f.time.year % 100U));
   }
   const char* mode = "N";
   switch (f.quality) {
@@ -177,7 +178,7 @@ std::string nmea_rmc(const GnssFix& f, const char* talker, int decimals) {
   } else {
     s += ",";
   }
-  s += std::string(",") + date + ",,," + (ok ? mode : "N");
+  s += std::string(",") + date.data() + ",,," + (ok ? mode : "N");
   return nmea_sentence(s);
 }
 

@@ -12,7 +12,7 @@ constexpr std::uint8_t kCr = 0x0DU;
 
 bool printable(std::uint8_t c) noexcept { return c >= 0x20U && c <= 0x7EU; }
 
-static_assert(sizeof(std::uint8_t[kSbfMaxPvtBlock]) >= kNmeaMaxSentence, "scratch holds a sentence");
+static_assert(kSbfMaxPvtBlock >= kNmeaMaxSentence, "scratch holds a sentence");
 static_assert(kSbfMaxPvtBlock >= 8U + kUbxNavPvtLength, "scratch holds a NAV-PVT payload");
 
 }  // namespace
@@ -62,11 +62,11 @@ StreamParser::Step StreamParser::try_nmea(GnssRing& ring, Message& out) noexcept
           consumed = i + 2U;
         }
       }
-      const std::size_t len = ring.copy_out(0U, scratch_, i);
+      const std::size_t len = ring.copy_out(0U, scratch_.data(), i);
       for (std::size_t k = 0U; k < len; ++k) {  // bounded by kNmeaMaxSentence
         text_[k] = static_cast<char>(scratch_[k]);
       }
-      const DecodeStatus st = decode_nmea(text_, len, out);
+      const DecodeStatus st = decode_nmea(text_.data(), len, out);
       return finish(ring, consumed, st, stats_.nmea);
     }
     if (c == kDollar || !printable(c)) {
@@ -111,13 +111,11 @@ StreamParser::Step StreamParser::try_ubx(GnssRing& ring, Message& out) noexcept 
   if (n < len + 8U) {
     return Step::kNeedMore;
   }
-  const std::uint8_t* ptr[2] = {nullptr, nullptr};  // NOLINT(cppcoreguidelines-avoid-c-arrays)
-  std::size_t plen[2] = {0U, 0U};                    // NOLINT(cppcoreguidelines-avoid-c-arrays)
-  const std::size_t ns = ring.spans(2U, len + 4U, ptr, plen);
+  const RingSpans sp = ring.spans(2U, len + 4U);
   std::uint8_t ck_a = 0U;
   std::uint8_t ck_b = 0U;
-  for (std::size_t s = 0U; s < ns; ++s) {
-    ubx_checksum(ptr[s], plen[s], ck_a, ck_b);
+  for (std::size_t s = 0U; s < sp.count; ++s) {
+    ubx_checksum(sp.ptr[s], sp.len[s], ck_a, ck_b);
   }
   if (ck_a != ring.peek(len + 6U) || ck_b != ring.peek(len + 7U)) {
     ring.discard(1U);
@@ -127,8 +125,8 @@ StreamParser::Step StreamParser::try_ubx(GnssRing& ring, Message& out) noexcept 
   if (expected == 0U) {
     return finish(ring, len + 8U, DecodeStatus::kUnknown, stats_.ubx);
   }
-  const std::size_t got = ring.copy_out(6U, scratch_, len);
-  const DecodeStatus st = decode_ubx(cls, id, scratch_, got, out);
+  const std::size_t got = ring.copy_out(6U, scratch_.data(), len);
+  const DecodeStatus st = decode_ubx(cls, id, scratch_.data(), got, out);
   return finish(ring, len + 8U, st, stats_.ubx);
 }
 
@@ -151,12 +149,10 @@ StreamParser::Step StreamParser::try_sbf(GnssRing& ring, Message& out) noexcept 
   if (n < len) {
     return Step::kNeedMore;
   }
-  const std::uint8_t* ptr[2] = {nullptr, nullptr};  // NOLINT(cppcoreguidelines-avoid-c-arrays)
-  std::size_t plen[2] = {0U, 0U};                    // NOLINT(cppcoreguidelines-avoid-c-arrays)
-  const std::size_t ns = ring.spans(4U, len - 4U, ptr, plen);
+  const RingSpans sp = ring.spans(4U, len - 4U);
   std::uint16_t c = 0U;
-  for (std::size_t s = 0U; s < ns; ++s) {
-    c = crc16_ccitt(ptr[s], plen[s], c);
+  for (std::size_t s = 0U; s < sp.count; ++s) {
+    c = crc16_ccitt(sp.ptr[s], sp.len[s], c);
   }
   if (c != crc) {
     ring.discard(1U);
@@ -166,8 +162,8 @@ StreamParser::Step StreamParser::try_sbf(GnssRing& ring, Message& out) noexcept 
   if (!supported) {
     return finish(ring, len, DecodeStatus::kUnknown, stats_.sbf);
   }
-  const std::size_t got = ring.copy_out(0U, scratch_, len);
-  const DecodeStatus st = decode_sbf(scratch_, got, out);
+  const std::size_t got = ring.copy_out(0U, scratch_.data(), len);
+  const DecodeStatus st = decode_sbf(scratch_.data(), got, out);
   return finish(ring, len, st, stats_.sbf);
 }
 

@@ -61,7 +61,7 @@ TEST(GnssDriver, PublishesOneFixPerEpochWithTimeAndAge) {
   EXPECT_EQ(s.sample_time_us, 1000000U);
   EXPECT_EQ(s.age_us, 50000U);
   EXPECT_TRUE(s.enu_valid);  // origin from the first fix
-  EXPECT_NEAR(static_cast<double>(s.enu.east_m), 0.0, 1e-6);  // FMA contraction on aarch64: not bit-exact 0
+  EXPECT_NEAR(static_cast<double>(s.enu.east_m), 0.0, 1e-6);  // float64 round trip, not bit-exact 0
   uart.load(kGga2);
   drv.poll(1100000U);
   s = drv.latest(1100000U);

@@ -23,12 +23,13 @@ TEST(ByteRing, PushPeekDiscardAcrossTheWrap) {
   EXPECT_EQ(r.peek(2U), 0U);
   EXPECT_EQ(r.peek(13U), 11U);
   EXPECT_EQ(r.peek(14U), 0U);  // beyond size
-  const std::uint8_t* p[2];
-  std::size_t l[2];
-  ASSERT_EQ(r.spans(0U, 14U, p, l), 2U);
-  EXPECT_EQ(l[0] + l[1], 14U);
-  EXPECT_EQ(p[0][0], 10U);
-  EXPECT_EQ(p[1][l[1] - 1U], 11U);
+  const RingSpans sp = r.spans(0U, 14U);
+  ASSERT_EQ(sp.count, 2U);
+  EXPECT_EQ(sp.len[0] + sp.len[1], 14U);
+  EXPECT_EQ(sp.ptr[0][0], 10U);
+  EXPECT_EQ(sp.ptr[1][sp.len[1] - 1U], 11U);
+  EXPECT_EQ(r.spans(14U, 1U).count, 0U);
+  EXPECT_EQ(r.spans(0U, 3U).count, 1U);
   std::uint8_t out[14];
   EXPECT_EQ(r.copy_out(0U, out, 14U), 14U);
   EXPECT_EQ(out[2], 0U);

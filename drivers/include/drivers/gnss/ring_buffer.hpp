@@ -3,17 +3,25 @@
 // thread of control: the driver writes received bytes, the parser peeks and discards.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 
 namespace tt::drivers::gnss {
+
+/// Up to two contiguous pieces of the ring's contents (for checksums run in place).
+struct RingSpans {
+  std::array<const std::uint8_t*, 2> ptr{};
+  std::array<std::size_t, 2> len{};
+  std::size_t count = 0U;  ///< 0, 1 or 2
+};
 
 template <std::size_t N>
 class ByteRing {
   static_assert(N >= 16U && (N & (N - 1U)) == 0U, "capacity must be a power of two >= 16");
 
  public:
-  static constexpr std::size_t kCapacity = N;
+  [[nodiscard]] static constexpr std::size_t capacity() noexcept { return N; }
 
   [[nodiscard]] std::size_t size() const noexcept { return count_; }
   [[nodiscard]] std::size_t free_space() const noexcept { return N - count_; }
@@ -66,23 +74,25 @@ class ByteRing {
   }
 
   /// The stored bytes [off, off + n) as at most two contiguous spans, for checksums that run
-  /// over the ring in place. Returns the number of spans (0, 1 or 2).
-  std::size_t spans(std::size_t off, std::size_t n, const std::uint8_t* ptr[2], std::size_t len[2]) const noexcept {
+  /// over the ring in place.
+  [[nodiscard]] RingSpans spans(std::size_t off, std::size_t n) const noexcept {
+    RingSpans r;
     if (off >= count_ || n == 0U) {
-      return 0U;
+      return r;
     }
     const std::size_t avail = count_ - off;
     const std::size_t take = n < avail ? n : avail;
     const std::size_t start = (head_ + off) & kMask;
     const std::size_t first = (N - start) < take ? (N - start) : take;
-    ptr[0] = &buf_[start];
-    len[0] = first;
-    if (first == take) {
-      return 1U;
+    r.ptr[0] = &buf_[start];
+    r.len[0] = first;
+    r.count = 1U;
+    if (first < take) {
+      r.ptr[1] = buf_.data();
+      r.len[1] = take - first;
+      r.count = 2U;
     }
-    ptr[1] = &buf_[0];
-    len[1] = take - first;
-    return 2U;
+    return r;
   }
 
   /// Drop the `n` oldest bytes (clamped to size()).
@@ -97,8 +107,8 @@ class ByteRing {
   }
 
  private:
-  static constexpr std::size_t kMask = N - 1U;
-  std::uint8_t buf_[N] = {};  // NOLINT(cppcoreguidelines-avoid-c-arrays)
+  static constexpr std::size_t kMask = N - 1U;  // NOLINT(bugprone-dynamic-static-initializers) constant expression
+  std::array<std::uint8_t, N> buf_{};
   std::size_t head_ = 0U;
   std::size_t count_ = 0U;
 };

@@ -5,6 +5,7 @@
 // no recursion, every loop bounded by the ring capacity.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 
@@ -45,8 +46,8 @@ class StreamParser {
   void garbage(GnssRing& ring, std::size_t n) noexcept;
 
   GnssStats stats_{};
-  std::uint8_t scratch_[kSbfMaxPvtBlock] = {};  // NOLINT(cppcoreguidelines-avoid-c-arrays) decoded frame copy
-  char text_[kNmeaMaxSentence] = {};             // NOLINT(cppcoreguidelines-avoid-c-arrays) sentence copy
+  std::array<std::uint8_t, kSbfMaxPvtBlock> scratch_{};  ///< copy of the frame being decoded
+  std::array<char, kNmeaMaxSentence> text_{};            ///< copy of the sentence being decoded
 };
 
 }  // namespace tt::drivers::gnss

@@ -22,6 +22,8 @@ class Uart {
   Uart() = default;
   Uart(const Uart&) = delete;
   Uart& operator=(const Uart&) = delete;
+  Uart(Uart&&) = delete;
+  Uart& operator=(Uart&&) = delete;
 
   /// Copy up to `max` received bytes into `buf` and return how many were copied
   /// (0 when nothing is pending or on error; errors are counted in errors()).
