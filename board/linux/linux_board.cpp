@@ -1,0 +1,65 @@
+#include "linux_board.hpp"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstring>
+
+#include "drivers/can/isobus_guidance.hpp"
+
+namespace tt::board {
+namespace {
+
+void put(int fd, const char* s) noexcept {
+  const std::size_t n = std::strlen(s);
+  if (n > 0U) {
+    static_cast<void>(::write(fd, s, n));
+  }
+}
+
+const char* err_text(int e) noexcept { return e == 0 ? "ok" : std::strerror(e); }
+
+}  // namespace
+
+LinuxBoard::InitReport LinuxBoard::init(const char* config_path) noexcept {
+  InitReport r{};
+  r.config = linux_config::load_config_file(config_path, cfg_);
+  if (!r.config.ok()) {
+    return r;  // never open devices with an unvalidated configuration
+  }
+  const linux_can::J1939Filter filters[] = {
+      {drivers::isobus::kPgnGuidanceMachineInfo, cfg_.can.guidance.valve_address, false},
+  };
+  r.can = can_.open(cfg_.can_interface, filters, sizeof filters / sizeof filters[0]);
+  r.uart = uart_.open(cfg_.gnss_device, cfg_.gnss_baud);
+  r.adc_pot_errno = adc_.attach(kPotChannel, cfg_.adc_pot_path);
+  r.adc_drawbar_errno = adc_.attach(kDrawbarChannel, cfg_.adc_drawbar_path);
+  r.rt = linux_rt::enter_realtime(cfg_.rt_priority, cfg_.lock_memory);
+  tick_.start(cfg_.tick_period_us);
+  return r;
+}
+
+void LinuxBoard::print(const InitReport& r, const char* config_path, int fd) noexcept {
+  char line[256];
+  if (!r.config.ok()) {
+    static_cast<void>(linux_config::report(r.config, config_path, fd));
+    put(fd, "board: configuration rejected, no device opened\n");
+    return;
+  }
+  std::snprintf(line, sizeof line, "board: config %s ok\n", config_path);
+  put(fd, line);
+  std::snprintf(line, sizeof line, "board: can: %s (%s: %s)\n", r.can.ok ? "open" : "FAILED", r.can.step,
+                err_text(r.can.err));
+  put(fd, line);
+  std::snprintf(line, sizeof line, "board: gnss uart: %s (%s: %s)\n", r.uart.ok ? "open" : "FAILED", r.uart.step,
+                err_text(r.uart.err));
+  put(fd, line);
+  std::snprintf(line, sizeof line, "board: adc pot: %s, drawbar: %s\n", err_text(r.adc_pot_errno),
+                err_text(r.adc_drawbar_errno));
+  put(fd, line);
+  std::snprintf(line, sizeof line, "board: SCHED_FIFO %u: %s; mlockall: %s\n", static_cast<unsigned>(r.rt.priority),
+                r.rt.fifo ? "yes" : err_text(r.rt.fifo_errno), r.rt.locked ? "yes" : err_text(r.rt.lock_errno));
+  put(fd, line);
+}
+
+}  // namespace tt::board

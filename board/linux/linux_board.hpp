@@ -1,0 +1,60 @@
+// The Linux PLC board: every device of the steering controller behind its HAL interface,
+// opened from the validated configuration file. The deployable main() (firmware) calls
+// init() once, then runs its loop on tick() with the HAL references below; nothing is
+// allocated after init() returns.
+#pragma once
+
+#include <cstdint>
+
+#include "adc_iio_linux.hpp"
+#include "config_file_linux.hpp"
+#include "drivers/config/board_config.hpp"
+#include "rt_linux.hpp"
+#include "socketcan_linux.hpp"
+#include "tick_linux.hpp"
+#include "uart_linux.hpp"
+
+namespace tt::board {
+
+class LinuxBoard {
+ public:
+  static constexpr std::uint8_t kPotChannel = 0U;
+  static constexpr std::uint8_t kDrawbarChannel = 1U;
+
+  struct InitReport {
+    linux_config::LoadResult config{};
+    linux_can::OpenResult can{};
+    linux_uart::UartOpenResult uart{};
+    int adc_pot_errno = -1;
+    int adc_drawbar_errno = -1;
+    linux_rt::RtStatus rt{};
+    /// Configuration valid and every device open (real time is best effort, not required).
+    [[nodiscard]] bool ok() const noexcept {
+      return config.ok() && can.ok && uart.ok && adc_pot_errno == 0 && adc_drawbar_errno == 0;
+    }
+  };
+
+  /// Load and validate the configuration; only if it is valid, open CAN (with receive filters
+  /// for the valve's Machine Info), the GNSS UART and the ADC channels, start the tick and
+  /// enter real time. Every failure is reported, none aborts the others.
+  InitReport init(const char* config_path) noexcept;
+  /// Human-readable report, one line per item, to `fd` (stderr for systemd's journal).
+  static void print(const InitReport& r, const char* config_path, int fd) noexcept;
+
+  drivers::hal::CanBus& can() noexcept { return can_; }
+  drivers::hal::Uart& gnss_uart() noexcept { return uart_; }
+  drivers::hal::Adc& adc() noexcept { return adc_; }
+  drivers::hal::MonotonicClock& clock() noexcept { return clock_; }
+  drivers::hal::PeriodicTick& tick() noexcept { return tick_; }
+  [[nodiscard]] const drivers::config::BoardConfig& config() const noexcept { return cfg_; }
+
+ private:
+  drivers::config::BoardConfig cfg_{};
+  linux_can::SocketCanBus can_{};
+  linux_uart::LinuxUart uart_{};
+  linux_adc::IioAdc adc_{12U};
+  linux_time::MonotonicClock clock_{};
+  linux_time::PeriodicTick tick_{};
+};
+
+}  // namespace tt::board

@@ -1,0 +1,15 @@
+include(GNUInstallDirs)
+tt_add_gtest(test_board_linux
+  SOURCES socketcan_codec_test.cpp socketcan_open_test.cpp uart_pty_test.cpp adc_iio_test.cpp tick_rt_test.cpp
+          config_file_test.cpp linux_board_test.cpp
+  LIBS tt::board)
+target_compile_definitions(test_board_linux PRIVATE
+  TT_EXAMPLE_CONFIG="${CMAKE_SOURCE_DIR}/board/linux/dist/steering.conf")
+
+# The install step ("flashing" the Linux PLC) into a staging root.
+add_test(NAME board.linux.install_staging
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSTAGE=${CMAKE_CURRENT_BINARY_DIR}/stage
+          -DBINDIR=${CMAKE_INSTALL_FULL_BINDIR} -DSYSCONFDIR=${CMAKE_INSTALL_FULL_SYSCONFDIR}
+          -DPREFIX=${CMAKE_INSTALL_PREFIX} "-DEMULATOR=${CMAKE_CROSSCOMPILING_EMULATOR}"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_install.cmake)
+set_tests_properties(board.linux.install_staging PROPERTIES LABELS "unit;install")
