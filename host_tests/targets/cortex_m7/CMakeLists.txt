@@ -19,3 +19,12 @@ add_test(NAME m7.no_heap_link_guard
   COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target m7_heap_violation)
 set_tests_properties(m7.no_heap_link_guard PROPERTIES LABELS "target;m7;guard" TIMEOUT 300
   PASS_REGULAR_EXPRESSION "undefined reference to `__wrap_(malloc|_Znwj|_Znaj)'")
+
+# 3. I/O drivers on the target (sensors, calibration CRC, config parser, guidance link).
+add_executable(m7_io_drivers io_drivers_main.cpp)
+target_link_libraries(m7_io_drivers PRIVATE tt::drivers tt::board)
+tt_control_path(m7_io_drivers)
+tt_mcu_image(m7_io_drivers)
+add_test(NAME m7.io_drivers COMMAND m7_io_drivers)
+set_tests_properties(m7.io_drivers PROPERTIES LABELS "target;m7" TIMEOUT 120
+  FAIL_REGULAR_EXPRESSION "FAIL|FAULT")
