@@ -23,4 +23,4 @@ if(TARGET tt_steering)  # the deployable main(), provided by firmware/
 endif()
 configure_file(dist/tt-steering.service ${CMAKE_CURRENT_BINARY_DIR}/tt-steering.service @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/tt-steering.service DESTINATION lib/systemd/system COMPONENT plc)
-install(FILES dist/steering.conf DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/tt-steering COMPONENT plc)
+install(FILES dist/steering.conf DESTINATION ${CMAKE_INSTALL_FULL_SYSCONFDIR}/tt-steering COMPONENT plc)

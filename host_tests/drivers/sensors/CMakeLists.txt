@@ -1,3 +1,8 @@
 tt_add_gtest(test_drivers_sensors
-  SOURCES calibration_test.cpp angle_sensors_test.cpp angle_sensors_sim_test.cpp
-  LIBS tt::drivers tt::board_sim)
+  SOURCES calibration_test.cpp angle_sensors_test.cpp
+  LIBS tt::drivers)
+if(TARGET tt::board_sim)
+  tt_add_gtest(test_drivers_sensors_sim
+    SOURCES angle_sensors_sim_test.cpp
+    LIBS tt::drivers tt::board_sim)
+endif()
