@@ -10,6 +10,9 @@ tt_control_path(tt_board_linux)
 add_executable(tt_io_monitor tools/tt_io_monitor.cpp)
 target_link_libraries(tt_io_monitor PRIVATE tt::board)
 tt_project_code(tt_io_monitor)
+if(TT_SANITIZE)
+  target_compile_options(tt_io_monitor PRIVATE -fno-sanitize=vptr)  # the board is built -fno-rtti
+endif()
 
 # Install ("flashing" for the Linux PLC): DESTDIR=<staging root> cmake --install <build>.
 # The PLC image installs under /usr (unit and tool paths are fixed at configure time).

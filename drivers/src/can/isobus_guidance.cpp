@@ -24,7 +24,7 @@ hal::CanFrame guidance_frame(std::uint32_t pgn, std::uint8_t source, std::uint8_
 }
 
 TwoBit two_bit(std::uint8_t byte, unsigned shift) noexcept {
-  return static_cast<TwoBit>(static_cast<std::uint8_t>((byte >> shift) & 0x3U));
+  return static_cast<TwoBit>(static_cast<std::uint8_t>((static_cast<unsigned>(byte) >> shift) & 0x3U));
 }
 }  // namespace
 

@@ -13,3 +13,9 @@ add_test(NAME board.linux.install_staging
           -DPREFIX=${CMAKE_INSTALL_PREFIX} "-DEMULATOR=${CMAKE_CROSSCOMPILING_EMULATOR}"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/check_install.cmake)
 set_tests_properties(board.linux.install_staging PROPERTIES LABELS "unit;install")
+
+# UBSan's vptr check needs RTTI for the polymorphic HAL classes, which the control-path
+# libraries are built without (-fno-rtti): disable just that check under the sanitizers.
+if(TT_SANITIZE AND TARGET test_board_linux)
+  target_compile_options(test_board_linux PRIVATE -fno-sanitize=vptr)
+endif()
