@@ -16,6 +16,10 @@ function(tt_project_code target)
     return()
   endif()
   target_compile_options(${target} PRIVATE ${TT_WARNINGS})
+  # IEEE semantics as written: no fused multiply-add contraction (GCC's default for C++ is
+  # -ffp-contract=fast, which fuses on aarch64 and Cortex-M7 but not on baseline x86-64), so
+  # float results do not depend on the target's FMA unit.
+  target_compile_options(${target} PRIVATE -ffp-contract=off)
 endfunction()
 
 function(tt_control_path target)
@@ -27,7 +31,7 @@ function(tt_control_path target)
   tt_project_code(${target})
   target_compile_options(${target} PRIVATE
     $<$<COMPILE_LANGUAGE:CXX>:-fno-exceptions -fno-rtti -fno-threadsafe-statics>
-    -fstack-usage)
+    $<$<CXX_COMPILER_ID:GNU>:-fstack-usage -fcallgraph-info=su>)
   target_compile_definitions(${target} PUBLIC EIGEN_NO_MALLOC)
   set_property(TARGET ${target} PROPERTY TT_CONTROL_PATH ON)
 endfunction()
