@@ -62,24 +62,24 @@ std::size_t report(const LoadResult& r, const char* path, int fd) noexcept {
   char line[320];
   std::size_t count = 0U;
   if (r.io_errno != 0) {
-    const int n = std::snprintf(line, sizeof line, "%s: cannot read: %s\n", path, std::strerror(r.io_errno));
+    const int n = std::snprintf(line, sizeof line, "%s: cannot read: %s\n", path, std::strerror(r.io_errno));  // MISRA-DEV DEV-30.0.1-01
     write_all(fd, line, n > 0 ? static_cast<std::size_t>(n) : 0U);
     return 1U;
   }
   if (r.too_large) {
-    const int n = std::snprintf(line, sizeof line, "%s: file larger than %zu bytes\n", path, kBufBytes);
+    const int n = std::snprintf(line, sizeof line, "%s: file larger than %zu bytes\n", path, kBufBytes);  // MISRA-DEV DEV-30.0.1-01
     write_all(fd, line, n > 0 ? static_cast<std::size_t>(n) : 0U);
     return 1U;
   }
   for (std::size_t i = 0U; i < r.parse.error_count; ++i) {
     const drivers::config::ConfigError& e = r.parse.errors[i];
-    const int n = std::snprintf(line, sizeof line, "%s:%u: %s: %s: %s\n", path, static_cast<unsigned>(e.line), e.key,
+    const int n = std::snprintf(line, sizeof line, "%s:%u: %s: %s: %s\n", path, static_cast<unsigned>(e.line), e.key,  // MISRA-DEV DEV-30.0.1-01
                                 drivers::config::to_string(e.kind), e.message);
     write_all(fd, line, n > 0 ? static_cast<std::size_t>(n) : 0U);
     ++count;
   }
   if (r.parse.errors_dropped > 0U) {
-    const int n = std::snprintf(line, sizeof line, "%s: %zu more errors not shown\n", path, r.parse.errors_dropped);
+    const int n = std::snprintf(line, sizeof line, "%s: %zu more errors not shown\n", path, r.parse.errors_dropped);  // MISRA-DEV DEV-30.0.1-01
     write_all(fd, line, n > 0 ? static_cast<std::size_t>(n) : 0U);
   }
   return count;

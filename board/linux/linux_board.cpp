@@ -46,18 +46,18 @@ void LinuxBoard::print(const InitReport& r, const char* config_path, int fd) noe
     put(fd, "board: configuration rejected, no device opened\n");
     return;
   }
-  std::snprintf(line, sizeof line, "board: config %s ok\n", config_path);
+  std::snprintf(line, sizeof line, "board: config %s ok\n", config_path);  // MISRA-DEV DEV-30.0.1-01
   put(fd, line);
-  std::snprintf(line, sizeof line, "board: can: %s (%s: %s)\n", r.can.ok ? "open" : "FAILED", r.can.step,
+  std::snprintf(line, sizeof line, "board: can: %s (%s: %s)\n", r.can.ok ? "open" : "FAILED", r.can.step,  // MISRA-DEV DEV-30.0.1-01
                 err_text(r.can.err));
   put(fd, line);
-  std::snprintf(line, sizeof line, "board: gnss uart: %s (%s: %s)\n", r.uart.ok ? "open" : "FAILED", r.uart.step,
+  std::snprintf(line, sizeof line, "board: gnss uart: %s (%s: %s)\n", r.uart.ok ? "open" : "FAILED", r.uart.step,  // MISRA-DEV DEV-30.0.1-01
                 err_text(r.uart.err));
   put(fd, line);
-  std::snprintf(line, sizeof line, "board: adc pot: %s, drawbar: %s\n", err_text(r.adc_pot_errno),
+  std::snprintf(line, sizeof line, "board: adc pot: %s, drawbar: %s\n", err_text(r.adc_pot_errno),  // MISRA-DEV DEV-30.0.1-01
                 err_text(r.adc_drawbar_errno));
   put(fd, line);
-  std::snprintf(line, sizeof line, "board: SCHED_FIFO %u: %s; mlockall: %s\n", static_cast<unsigned>(r.rt.priority),
+  std::snprintf(line, sizeof line, "board: SCHED_FIFO %u: %s; mlockall: %s\n", static_cast<unsigned>(r.rt.priority),  // MISRA-DEV DEV-30.0.1-01
                 r.rt.fifo ? "yes" : err_text(r.rt.fifo_errno), r.rt.locked ? "yes" : err_text(r.rt.lock_errno));
   put(fd, line);
 }

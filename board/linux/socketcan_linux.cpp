@@ -86,7 +86,7 @@ OpenResult SocketCanBus::open(const char* ifname, const J1939Filter* filters, st
   sockaddr_can addr{};
   addr.can_family = AF_CAN;
   addr.can_ifindex = ifr.ifr_ifindex;
-  if (::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {  // MISRA-DEV DEV-5.2.7-01
+  if (::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {  // MISRA-DEV DEV-8.2.5-01
     const int e = errno;
     static_cast<void>(::close(fd));
     return fail("bind", e);

@@ -19,8 +19,8 @@ inline constexpr std::size_t kMaxLine = 256U;
 inline constexpr std::size_t kMaxLines = 512U;
 
 struct Origin {
-  double lat_deg = 0.0;  ///< WGS-84 geodetic latitude (float64: metre-level needs > 24 bits)
-  double lon_deg = 0.0;
+  double lat_deg = 0.0;  ///< WGS-84 geodetic latitude  // MISRA-DEV DEV-GNSS-01 float64 (> 24 bits needed)
+  double lon_deg = 0.0;   ///< WGS-84 geodetic longitude  // MISRA-DEV DEV-GNSS-01 float64
   double height_m = 0.0;  ///< ellipsoidal height
 };
 
