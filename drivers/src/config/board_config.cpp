@@ -98,17 +98,23 @@ void copy_z(char (&dst)[48], const char* a, const char* b) noexcept {
 
 // ---- number parsing ----
 
-/// Integer: optional sign, decimal or 0x-hex digits. Range-limited to int64 / 2.
-bool parse_int(Slice s, std::int64_t& out) noexcept {
+/// Trim `s`, then read an optional sign: `neg` and the index of the first digit. False if empty.
+bool signed_start(Slice& s, bool& neg, std::size_t& i) noexcept {
   s = trim(s);
   if (s.n == 0U) {
     return false;
   }
+  neg = s.p[0] == '-';
+  i = (s.p[0] == '-' || s.p[0] == '+') ? 1U : 0U;
+  return true;
+}
+
+/// Integer: optional sign, decimal or 0x-hex digits. Range-limited to int64 / 2.
+bool parse_int(Slice s, std::int64_t& out) noexcept {
   bool neg = false;
   std::size_t i = 0U;
-  if (s.p[0] == '-' || s.p[0] == '+') {
-    neg = s.p[0] == '-';
-    i = 1U;
+  if (!signed_start(s, neg, i)) {
+    return false;
   }
   std::uint64_t base = 10U;
   if (s.n >= i + 2U && s.p[i] == '0' && (s.p[i + 1U] == 'x' || s.p[i + 1U] == 'X')) {
@@ -142,15 +148,10 @@ bool parse_int(Slice s, std::int64_t& out) noexcept {
 
 /// Decimal: optional sign, digits, optional '.' and digits. mantissa * 10^-frac.
 bool parse_decimal(Slice s, std::int64_t& mantissa, unsigned& frac) noexcept {
-  s = trim(s);
-  if (s.n == 0U) {
-    return false;
-  }
   bool neg = false;
   std::size_t i = 0U;
-  if (s.p[0] == '-' || s.p[0] == '+') {
-    neg = s.p[0] == '-';
-    i = 1U;
+  if (!signed_start(s, neg, i)) {
+    return false;
   }
   std::uint64_t m = 0U;
   unsigned digits = 0U;
