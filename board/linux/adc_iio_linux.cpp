@@ -65,9 +65,9 @@ drivers::hal::AdcReading IioAdc::read(std::uint8_t channel) noexcept {
     return r;
   }
   char buf[24] = {};
-  const ssize_t n = ::pread(fd_[channel], buf, sizeof buf - 1U, 0);
+  const ssize_t n = ::pread(fd_[channel], &buf[0], sizeof buf - 1U, 0);
   std::uint32_t v = 0U;
-  if (n <= 0 || !parse_raw(buf, static_cast<std::size_t>(n), v)) {
+  if (n <= 0 || !parse_raw(&buf[0], static_cast<std::size_t>(n), v)) {
     if (errors_ < 0xFFFFFFFFU) {
       ++errors_;
     }

@@ -18,9 +18,11 @@ class IioAdc final : public drivers::hal::Adc {
   static constexpr std::uint8_t kChannels = 4U;
 
   explicit IioAdc(std::uint8_t bits = 12U) noexcept : bits_(bits) {}
-  ~IioAdc();
+  virtual ~IioAdc();  // closes the files; virtual only to satisfy the final-class destructor rule
   IioAdc(const IioAdc&) = delete;
   IioAdc& operator=(const IioAdc&) = delete;
+  IioAdc(IioAdc&&) = delete;
+  IioAdc& operator=(IioAdc&&) = delete;
 
   /// Bind board channel `ch` to a sysfs file. Returns 0 or the errno of open().
   int attach(std::uint8_t ch, const char* path) noexcept;

@@ -30,10 +30,10 @@ LinuxBoard::InitReport LinuxBoard::init(const char* config_path) noexcept {
   const linux_can::J1939Filter filters[] = {
       {drivers::isobus::kPgnGuidanceMachineInfo, cfg_.can.guidance.valve_address, false},
   };
-  r.can = can_.open(cfg_.can_interface, filters, sizeof filters / sizeof filters[0]);
-  r.uart = uart_.open(cfg_.gnss_device, cfg_.gnss_baud);
-  r.adc_pot_errno = adc_.attach(kPotChannel, cfg_.adc_pot_path);
-  r.adc_drawbar_errno = adc_.attach(kDrawbarChannel, cfg_.adc_drawbar_path);
+  r.can = can_.open(&cfg_.can_interface[0], &filters[0], sizeof filters / sizeof filters[0]);
+  r.uart = uart_.open(&cfg_.gnss_device[0], cfg_.gnss_baud);
+  r.adc_pot_errno = adc_.attach(kPotChannel, &cfg_.adc_pot_path[0]);
+  r.adc_drawbar_errno = adc_.attach(kDrawbarChannel, &cfg_.adc_drawbar_path[0]);
   r.rt = linux_rt::enter_realtime(cfg_.rt_priority, cfg_.lock_memory);
   tick_.start(cfg_.tick_period_us);
   return r;
@@ -46,20 +46,20 @@ void LinuxBoard::print(const InitReport& r, const char* config_path, int fd) noe
     put(fd, "board: configuration rejected, no device opened\n");
     return;
   }
-  std::snprintf(line, sizeof line, "board: config %s ok\n", config_path);  // MISRA-DEV DEV-30.0.1-01
-  put(fd, line);
-  std::snprintf(line, sizeof line, "board: can: %s (%s: %s)\n", r.can.ok ? "open" : "FAILED", r.can.step,  // MISRA-DEV DEV-30.0.1-01
-                err_text(r.can.err));
-  put(fd, line);
-  std::snprintf(line, sizeof line, "board: gnss uart: %s (%s: %s)\n", r.uart.ok ? "open" : "FAILED", r.uart.step,  // MISRA-DEV DEV-30.0.1-01
-                err_text(r.uart.err));
-  put(fd, line);
-  std::snprintf(line, sizeof line, "board: adc pot: %s, drawbar: %s\n", err_text(r.adc_pot_errno),  // MISRA-DEV DEV-30.0.1-01
-                err_text(r.adc_drawbar_errno));
-  put(fd, line);
-  std::snprintf(line, sizeof line, "board: SCHED_FIFO %u: %s; mlockall: %s\n", static_cast<unsigned>(r.rt.priority),  // MISRA-DEV DEV-30.0.1-01
-                r.rt.fifo ? "yes" : err_text(r.rt.fifo_errno), r.rt.locked ? "yes" : err_text(r.rt.lock_errno));
-  put(fd, line);
+  static_cast<void>(std::snprintf(&line[0], sizeof line, "board: config %s ok\n", config_path));  // MISRA-DEV DEV-30.0.1-01
+  put(fd, &line[0]);
+  static_cast<void>(std::snprintf(&line[0], sizeof line, "board: can: %s (%s: %s)\n", r.can.ok ? "open" : "FAILED", r.can.step,  // MISRA-DEV DEV-30.0.1-01
+                err_text(r.can.err)));
+  put(fd, &line[0]);
+  static_cast<void>(std::snprintf(&line[0], sizeof line, "board: gnss uart: %s (%s: %s)\n", r.uart.ok ? "open" : "FAILED", r.uart.step,  // MISRA-DEV DEV-30.0.1-01
+                err_text(r.uart.err)));
+  put(fd, &line[0]);
+  static_cast<void>(std::snprintf(&line[0], sizeof line, "board: adc pot: %s, drawbar: %s\n", err_text(r.adc_pot_errno),  // MISRA-DEV DEV-30.0.1-01
+                err_text(r.adc_drawbar_errno)));
+  put(fd, &line[0]);
+  static_cast<void>(std::snprintf(&line[0], sizeof line, "board: SCHED_FIFO %u: %s; mlockall: %s\n", static_cast<unsigned>(r.rt.priority),  // MISRA-DEV DEV-30.0.1-01
+                r.rt.fifo ? "yes" : err_text(r.rt.fifo_errno), r.rt.locked ? "yes" : err_text(r.rt.lock_errno)));
+  put(fd, &line[0]);
 }
 
 }  // namespace tt::board

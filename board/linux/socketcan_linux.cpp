@@ -58,8 +58,8 @@ OpenResult SocketCanBus::open(const char* ifname, const J1939Filter* filters, st
     return fail("socket", errno);  // EAFNOSUPPORT on kernels without CAN
   }
   can_filter f[kMaxFilters]{};
-  const std::size_t nf = build_filters(filters, n_filters, f, kMaxFilters);
-  if (nf > 0U && ::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, f, static_cast<socklen_t>(nf * sizeof(can_filter))) != 0) {
+  const std::size_t nf = build_filters(filters, n_filters, &f[0], kMaxFilters);
+  if (nf > 0U && ::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, &f[0], static_cast<socklen_t>(nf * sizeof(can_filter))) != 0) {
     const int e = errno;
     static_cast<void>(::close(fd));
     return fail("filter", e);
@@ -77,7 +77,7 @@ OpenResult SocketCanBus::open(const char* ifname, const J1939Filter* filters, st
     return fail("timestamp", e);
   }
   ifreq ifr{};
-  std::memcpy(ifr.ifr_name, ifname, std::strlen(ifname) + 1U);
+  std::memcpy(&ifr.ifr_name[0], ifname, std::strlen(ifname) + 1U);
   if (::ioctl(fd, SIOCGIFINDEX, &ifr) != 0) {
     const int e = errno;
     static_cast<void>(::close(fd));
@@ -129,7 +129,7 @@ hal::CanRxResult SocketCanBus::receive(hal::CanFrame& out) noexcept {
     msghdr msg{};
     msg.msg_iov = &iov;
     msg.msg_iovlen = 1;
-    msg.msg_control = ctrl;
+    msg.msg_control = &ctrl[0];
     msg.msg_controllen = sizeof ctrl;
     const ssize_t n = ::recvmsg(fd_, &msg, MSG_DONTWAIT);
     if (n < 0) {

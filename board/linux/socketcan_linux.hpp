@@ -68,9 +68,11 @@ struct OpenResult {
 class SocketCanBus final : public hal::CanBus {
  public:
   SocketCanBus() = default;
-  ~SocketCanBus();
+  virtual ~SocketCanBus();  // closes the socket
   SocketCanBus(const SocketCanBus&) = delete;
   SocketCanBus& operator=(const SocketCanBus&) = delete;
+  SocketCanBus(SocketCanBus&&) = delete;
+  SocketCanBus& operator=(SocketCanBus&&) = delete;
 
   /// Open a non-blocking raw socket on `ifname` with the given receive filters (none = all
   /// frames), error frames enabled and kernel receive timestamps (SO_TIMESTAMP).

@@ -11,6 +11,12 @@ namespace tt::board::linux_time {
 
 class MonotonicClock final : public drivers::hal::MonotonicClock {
  public:
+  MonotonicClock() = default;
+  virtual ~MonotonicClock() = default;
+  MonotonicClock(const MonotonicClock&) = default;
+  MonotonicClock& operator=(const MonotonicClock&) = default;
+  MonotonicClock(MonotonicClock&&) = default;
+  MonotonicClock& operator=(MonotonicClock&&) = default;
   [[nodiscard]] std::uint64_t now_us() const noexcept override;
 };
 
@@ -24,6 +30,12 @@ struct Catchup {
 
 class PeriodicTick final : public drivers::hal::PeriodicTick {
  public:
+  PeriodicTick() = default;
+  virtual ~PeriodicTick() = default;
+  PeriodicTick(const PeriodicTick&) = default;
+  PeriodicTick& operator=(const PeriodicTick&) = default;
+  PeriodicTick(PeriodicTick&&) = default;
+  PeriodicTick& operator=(PeriodicTick&&) = default;
   /// Arm the tick; the first deadline is one period from now.
   void start(std::uint32_t period_us) noexcept;
   [[nodiscard]] drivers::hal::TickInfo wait_next() noexcept override;

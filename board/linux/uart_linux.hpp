@@ -21,7 +21,11 @@ struct UartOpenResult {
 class LinuxUart final : public drivers::hal::Uart {
  public:
   LinuxUart() = default;
-  ~LinuxUart();
+  virtual ~LinuxUart();  // closes the device
+  LinuxUart(const LinuxUart&) = delete;
+  LinuxUart& operator=(const LinuxUart&) = delete;
+  LinuxUart(LinuxUart&&) = delete;
+  LinuxUart& operator=(LinuxUart&&) = delete;
 
   UartOpenResult open(const char* path, std::uint32_t baud) noexcept;
   void close() noexcept;

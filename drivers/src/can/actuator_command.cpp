@@ -24,12 +24,11 @@ bool validate(const ActuatorConfig& c, const char** field) noexcept {
     bad = "can_id";
   } else if (!(c.min_command < c.max_command)) {
     bad = "min_command";
-  } else if (c.raw_per_unit.raw == 0) {
-    bad = "raw_per_unit";
   } else if (!fits_i16(c.raw_offset)) {
     bad = "raw_offset";
-  } else if (!fits_i16(scale_raw(c, c.min_command)) || !fits_i16(scale_raw(c, c.max_command))) {
-    bad = "raw_per_unit";  // the commanded range does not fit the 16-bit field
+  } else if (c.raw_per_unit.raw == 0 || !fits_i16(scale_raw(c, c.min_command)) ||
+             !fits_i16(scale_raw(c, c.max_command))) {
+    bad = "raw_per_unit";  // zero, or the commanded range does not fit the 16-bit field
   } else if (c.period_us == 0U || c.period_us > 1000000U) {
     bad = "period_us";
   } else if (c.tx_fault_after == 0U || c.tx_fault_after > 1000U) {

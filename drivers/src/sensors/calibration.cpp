@@ -75,7 +75,7 @@ void serialize(const CalibrationRecord& rec, std::uint8_t (&out)[kCalibrationByt
 std::uint32_t compute_crc(const CalibrationRecord& rec) noexcept {
   std::uint8_t buf[kCalibrationBytes]{};
   serialize(rec, buf);
-  return crc32_ieee(buf, kCalibrationBytes);
+  return crc32_ieee(&buf[0], kCalibrationBytes);
 }
 
 void seal(CalibrationRecord& rec) noexcept { rec.crc32 = compute_crc(rec); }

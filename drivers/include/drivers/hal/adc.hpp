@@ -31,6 +31,8 @@ class Adc {
   ~Adc() = default;  // non-virtual and protected: boards own their objects statically
   Adc(const Adc&) = default;
   Adc& operator=(const Adc&) = default;
+  Adc(Adc&&) = default;
+  Adc& operator=(Adc&&) = default;
 };
 
 }  // namespace tt::drivers::hal

@@ -63,6 +63,8 @@ class CanBus {
   ~CanBus() = default;  // non-virtual and protected: boards own their objects statically
   CanBus(const CanBus&) = default;
   CanBus& operator=(const CanBus&) = default;
+  CanBus(CanBus&&) = default;
+  CanBus& operator=(CanBus&&) = default;
 };
 
 }  // namespace tt::drivers::hal

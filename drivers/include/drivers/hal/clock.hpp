@@ -18,6 +18,8 @@ class MonotonicClock {
   ~MonotonicClock() = default;
   MonotonicClock(const MonotonicClock&) = default;
   MonotonicClock& operator=(const MonotonicClock&) = default;
+  MonotonicClock(MonotonicClock&&) = default;
+  MonotonicClock& operator=(MonotonicClock&&) = default;
 };
 
 struct TickInfo {
@@ -39,6 +41,8 @@ class PeriodicTick {
   ~PeriodicTick() = default;
   PeriodicTick(const PeriodicTick&) = default;
   PeriodicTick& operator=(const PeriodicTick&) = default;
+  PeriodicTick(PeriodicTick&&) = default;
+  PeriodicTick& operator=(PeriodicTick&&) = default;
 };
 
 }  // namespace tt::drivers::hal
