@@ -7,3 +7,5 @@ add_library(tt::board_sim ALIAS tt_board_sim)
 target_include_directories(tt_board_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tt_board_sim PUBLIC tt_board_api tt::drivers)
 tt_project_code(tt_board_sim)
+# sim_* (io): simulated ADC with sensor models, CAN bus, ISOBUS steering valve and actuators,
+# clock; these also build clean under the control-path flags (no heap, no exceptions).

@@ -29,3 +29,12 @@ tt_mcu_image(m7_nmpc_pil)
 add_test(NAME m7.nmpc_pil COMMAND m7_nmpc_pil)
 set_tests_properties(m7.nmpc_pil PROPERTIES LABELS "target;m7" TIMEOUT 300
   FAIL_REGULAR_EXPRESSION "FAIL|FAULT")
+
+# 4. I/O drivers on the target (sensors, calibration CRC, config parser, guidance link).
+add_executable(m7_io_drivers io_drivers_main.cpp)
+target_link_libraries(m7_io_drivers PRIVATE tt::drivers tt::board)
+tt_control_path(m7_io_drivers)
+tt_mcu_image(m7_io_drivers)
+add_test(NAME m7.io_drivers COMMAND m7_io_drivers)
+set_tests_properties(m7.io_drivers PROPERTIES LABELS "target;m7" TIMEOUT 120
+  FAIL_REGULAR_EXPRESSION "FAIL|FAULT")
