@@ -18,10 +18,6 @@ static_assert(dividers_valid(kTaskTable), "every divider must divide the 20-tick
 static_assert(worst_frame_budget(kTaskTable) <= kFrameUs - kFrameMarginUs,
               "task budgets do not fit the 10 ms frame with 1 ms margin");
 
-namespace detail {
-struct BuiltinSolvers {};
-}  // namespace detail
-
 const char* to_string(InitStatus s) noexcept {
   switch (s) {
     case InitStatus::kOk: return "ok";
@@ -46,9 +42,22 @@ InitStatus App::init(const AppConfig& cfg, const perf::CycleClock& clock) noexce
   if (s != InitStatus::kOk) {
     return s;
   }
-  // No built-in solver binding in this build: callers bind theirs with the other overload.
-  init_ok_ = false;
-  return InitStatus::kNoSolvers;
+  const VehicleGeometry& g = cfg.vehicle;
+  solver::NmpcSettings ns = cfg.nmpc;
+  ns.geometry = solver::Geometry{static_cast<double>(g.L_t_m), static_cast<double>(g.L_i_m), static_cast<double>(g.l_m)};
+  ns.variant = g.l_sign < 0.0F ? solver::ModelVariant::kDerived : solver::ModelVariant::kPaperEq1;
+  ns.u_min = {-static_cast<double>(g.delta_t_max_rad), -static_cast<double>(g.delta_i_max_rad)};
+  ns.u_max = {static_cast<double>(g.delta_t_max_rad), static_cast<double>(g.delta_i_max_rad)};
+  solver::MheSettings<float> ms = cfg.mhe;
+  ms.geometry = ns.geometry;
+  ms.variant = ns.variant;
+  if (nmpc_.init(ns, clk_) != solver::Status::kOk || mhe_.init(ms, clk_) != solver::Status::kOk) {
+    return InitStatus::kBadConfig;
+  }
+  est_ctrl_.bind(&mhe_, &nmpc_);
+  est_ctrl_.reset();
+  init_ok_ = est_ctrl_.bound();
+  return init_ok_ ? InitStatus::kOk : InitStatus::kNoSolvers;
 }
 
 InitStatus App::init(const AppConfig& cfg, const perf::CycleClock& clock, IEstimator& est, IController& ctrl) noexcept {

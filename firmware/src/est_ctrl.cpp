@@ -151,12 +151,14 @@ const EstCtrlOutput& EstCtrlTask::feedback(std::uint64_t now_us, const SensorSna
   }
 
   // 1. Estimator.
+  // The solvers prepare late themselves when a preparation slice was missed; the prepare
+  // status is recorded, the feedback status decides.
   EstimateMsg est = out_.est;
-  solver::Status ms = mhe_prep_;
-  if (ms == solver::Status::kOk) {
-    ms = est_->feedback(m, est);
-  }
+  solver::Status ms = est_->feedback(m, est);
   mhe_prep_ = solver::Status::kNotInitialised;  // one preparation per feedback
+  if (ms == solver::Status::kOk && !est.valid) {
+    ms = solver::Status::kNotInitialised;  // first window still filling: no estimate yet
+  }
   out_.mhe_times = est_->times();
   if (ms == solver::Status::kOk && !estimate_sane(est, m)) {
     ms = solver::Status::kNaN;
@@ -213,10 +215,7 @@ const EstCtrlOutput& EstCtrlTask::feedback(std::uint64_t now_us, const SensorSna
   }
   req_.u_prev[0] = last_u_[0];
   req_.u_prev[1] = last_u_[1];
-  solver::Status cs = nmpc_prep_;
-  if (cs == solver::Status::kOk) {
-    cs = ctrl_->feedback(req_, plan_);
-  }
+  solver::Status cs = ctrl_->feedback(req_, plan_);
   nmpc_prep_ = solver::Status::kNotInitialised;
   out_.nmpc_times = ctrl_->times();
   if (cs == solver::Status::kOk) {

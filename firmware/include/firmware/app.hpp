@@ -21,7 +21,9 @@
 // timings, measurement-to-command delay, slips), task_stats(i) per scheduler task, recorder()
 // (the flight recorder; export_to() gives the binary that tools/recorder_decode turns into CSV).
 //
-// Solvers: init(cfg, clock) binds the built-in NMHE/CeNMPC adapters (solver_adapters.hpp);
+// Solvers: init(cfg, clock) binds the built-in NMHE/CeNMPC adapters (solver_adapters.hpp:
+// solver::Mhe<float>, solver::Nmpc<float>, configured from cfg.mhe / cfg.nmpc with the
+// geometry, model variant and steering bounds taken from cfg.vehicle);
 // init(cfg, clock, est, ctrl) binds caller-provided IEstimator / IController implementations
 // (test doubles, alternative solvers). Objects passed in must outlive the App.
 //
@@ -47,6 +49,7 @@
 #include "firmware/messages.hpp"
 #include "firmware/recorder.hpp"
 #include "firmware/scheduler.hpp"
+#include "firmware/solver_adapters.hpp"
 #include "firmware/supervisor.hpp"
 
 namespace tt::fw {
@@ -96,10 +99,6 @@ using AppTask = TaskSpec<App>;
 inline constexpr std::size_t kTaskCount = 8U;
 extern const AppTask kTaskTable[kTaskCount];
 
-namespace detail {
-struct BuiltinSolvers;  // defined in app.cpp (owns the real NMHE / CeNMPC adapters)
-}
-
 class App {
  public:
   App() noexcept;
@@ -124,6 +123,9 @@ class App {
   [[nodiscard]] const TaskStats& task_stats(std::size_t i) const noexcept { return sched_.stats(i); }
   [[nodiscard]] const AppTask& task_spec(std::size_t i) const noexcept { return sched_.spec(i); }
   [[nodiscard]] const Scheduler<App, kTaskCount>& scheduler() const noexcept { return sched_; }
+  /// The built-in solvers (valid after init(cfg, clock)); for telemetry and timing reports.
+  [[nodiscard]] const MheAdapter& builtin_mhe() const noexcept { return mhe_; }
+  [[nodiscard]] const NmpcAdapter& builtin_nmpc() const noexcept { return nmpc_; }
 
   // Task bodies (entries of kTaskTable).
   static void task_sense(App& a, std::uint64_t now_us) noexcept;
@@ -170,7 +172,8 @@ class App {
   std::uint32_t slip_window_[8]{};   ///< slips per 1/8 of the overrun window (ring)
   std::uint32_t slip_window_pos_ = 0U;
   std::uint32_t slips_seen_ = 0U;
-  detail::BuiltinSolvers* builtin_ = nullptr;
+  MheAdapter mhe_{};                 ///< built-in NMHE (init(cfg, clock))
+  NmpcAdapter nmpc_{};               ///< built-in CeNMPC
 };
 
 }  // namespace tt::fw

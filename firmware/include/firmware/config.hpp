@@ -10,6 +10,8 @@
 #include "firmware/guidance/reference.hpp"
 #include "firmware/messages.hpp"
 #include "firmware/supervisor.hpp"
+#include "solver/mhe_types.hpp"
+#include "solver/nmpc.hpp"
 
 namespace tt::fw {
 
@@ -46,6 +48,10 @@ struct AppConfig {
   SensorLimits sensors{};
   SupervisorConfig supervisor{};
   EstCtrlConfig est_ctrl{};
+  /// Built-in solver settings (geometry, variant and input bounds are overwritten from
+  /// `vehicle` at init so there is one source of truth).
+  solver::NmpcSettings nmpc{};
+  solver::MheSettings<float> mhe{};
   std::uint32_t slip_warn_interval_ticks = 100U;  ///< at most one cycle-slip warning per second
 };
 

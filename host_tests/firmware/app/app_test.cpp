@@ -42,9 +42,12 @@ struct Rig {
   }
 };
 
-TEST(App, InitWithoutSolversReportsIt) {
+TEST(App, InitWithBuiltinSolvers) {
   ManualClock::ticks() = 0U;
-  EXPECT_EQ(g_app.init(tt::fw::default_config(), ManualClock::clock()), tt::fw::InitStatus::kNoSolvers);
+  EXPECT_EQ(g_app.init(tt::fw::default_config(), ManualClock::clock()), tt::fw::InitStatus::kOk);
+  tt::fw::AppConfig bad = tt::fw::default_config();
+  bad.nmpc.r = {-1.0, 0.05};
+  EXPECT_EQ(g_app.init(bad, ManualClock::clock()), tt::fw::InitStatus::kBadConfig);
 }
 
 TEST(App, RejectsEmptyPath) {
@@ -73,7 +76,7 @@ TEST(App, StandbyThenEngageThenStop) {
   // Estimator converges after converge_cycles 5 Hz cycles with fresh GNSS.
   r.run(20 * 12);
   EXPECT_TRUE(g_app.telemetry().ready);
-  EXPECT_EQ(r.est.feedbacks, 12U);  // 13 cycles; the first had no preparation yet (skipped, counted as a failure)
+  EXPECT_EQ(r.est.feedbacks, 13U);  // ticks 0, 20, ..., 240
   EXPECT_GE(r.ctrl.prepares, 12U);
   r.run(5, tt::fw::OperatorInputs{true, false, false, false});
   EXPECT_EQ(g_app.mode(), Mode::kEngaged);
