@@ -1,0 +1,225 @@
+// The 5 Hz estimator + controller task with solver doubles: snapshot -> measurement, the
+// normal path, the fallback (hold the last valid plan's next input, bounded), faults, and
+// that no NaN or out-of-bounds value is ever published.
+#include "firmware/est_ctrl.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "fw_fakes.hpp"
+
+namespace {
+
+using tt::fw::EstCtrlTask;
+using tt::fw::RefSource;
+using tt::fw::SensorSnapshot;
+using tt::solver::Status;
+using tt::test::FakeController;
+using tt::test::FakeEstimator;
+
+struct Rig {
+  tt::fw::Path path;
+  FakeEstimator est;
+  FakeController ctrl;
+  EstCtrlTask task;
+  SensorSnapshot snap{};
+  std::uint64_t now = 0U;
+  tt::fw::VehicleGeometry geo{};
+
+  Rig() {
+    EXPECT_EQ(path.build(tt::fw::make_straight(200.0F)), tt::fw::PathStatus::kOk);
+    task.configure(tt::fw::EstCtrlConfig{}, tt::fw::GuidanceConfig{}, geo, &path);
+    task.bind(&est, &ctrl);
+    est.next.v_mps = 1.0F;
+    snap.gnss.quality = tt::fw::FixQuality::kRtkFixed;
+    snap.gnss.tractor_valid = true;
+    snap.gnss.trailer_valid = true;
+    snap.steer.delta_t_valid = true;
+    snap.steer.delta_i_valid = true;
+    snap.steer.beta_valid = true;
+    snap.speed.speed_valid = true;
+    snap.speed.v_mps = 1.0F;
+  }
+  const tt::fw::EstCtrlOutput& cycle(bool new_fix = true) {
+    now += 200000U;
+    if (new_fix) {
+      ++snap.gnss.seq;
+      snap.gnss.t_us = now - 30000U;  // fix 30 ms old
+      snap.gnss.x_t_m += 0.2F;
+      snap.gnss.x_i_m = snap.gnss.x_t_m - 2.4F;
+    }
+    snap.steer.t_us = now;
+    task.prepare_estimator();
+    task.prepare_controller();
+    return task.feedback(now, snap, 1.0F, true);
+  }
+};
+
+TEST(EstCtrl, MeasurementUsesOnlyFreshRtkFixes) {
+  SensorSnapshot s{};
+  s.gnss.seq = 5U;
+  s.gnss.quality = tt::fw::FixQuality::kRtkFixed;
+  s.gnss.tractor_valid = true;
+  s.gnss.trailer_valid = true;
+  s.gnss.x_t_m = 1.0F;
+  s.gnss.t_us = 123U;
+  s.steer.beta_valid = true;
+  s.steer.beta_rad = 0.1F;
+  s.speed.speed_valid = true;
+  s.speed.v_mps = 0.9F;
+  auto m = EstCtrlTask::make_measurement(s, 4U, true);
+  EXPECT_EQ(m.valid_mask, tt::fw::kYTractorPos | tt::fw::kYTrailerPos | tt::fw::kYBeta | tt::fw::kYSpeed);
+  EXPECT_EQ(m.t_us, 123U);
+  EXPECT_FLOAT_EQ(m.y[0], 1.0F);
+  // Same seq again: positions missing (zero weight), not a repeated stale fix (PAPER-NOTES 11).
+  m = EstCtrlTask::make_measurement(s, 5U, true);
+  EXPECT_EQ(m.valid_mask, tt::fw::kYBeta | tt::fw::kYSpeed);
+  // Float fix: not used.
+  s.gnss.quality = tt::fw::FixQuality::kRtkFloat;
+  m = EstCtrlTask::make_measurement(s, 4U, true);
+  EXPECT_EQ(m.valid_mask & tt::fw::kYTractorPos, 0U);
+  // NaN position flagged valid by a faulty driver: rejected.
+  s.gnss.quality = tt::fw::FixQuality::kRtkFixed;
+  s.gnss.x_t_m = std::numeric_limits<float>::quiet_NaN();
+  m = EstCtrlTask::make_measurement(s, 4U, true);
+  EXPECT_EQ(m.valid_mask & tt::fw::kYTractorPos, 0U);
+  EXPECT_NE(m.valid_mask & tt::fw::kYTrailerPos, 0U);
+}
+
+TEST(EstCtrl, NormalCyclePublishesFirstPlannedInput) {
+  Rig r;
+  const auto& o = r.cycle();
+  EXPECT_EQ(o.mhe_status, Status::kOk);
+  EXPECT_EQ(o.nmpc_status, Status::kOk);
+  EXPECT_EQ(o.cmd.source, RefSource::kNmpc);
+  EXPECT_FLOAT_EQ(o.cmd.delta_t_ref_rad, 0.1F);
+  EXPECT_FLOAT_EQ(o.cmd.delta_i_ref_rad, -0.05F);
+  EXPECT_EQ(o.cmd.meas_t_us, r.now - 30000U);
+  EXPECT_FALSE(o.fallback);
+  // Request: x0 from the estimate, parameters (v, mu, kappa, eta, beta), references on the path.
+  EXPECT_FLOAT_EQ(r.ctrl.last_req.x0[0], r.snap.gnss.x_t_m);
+  EXPECT_FLOAT_EQ(r.ctrl.last_req.p[0], 1.0F);
+  EXPECT_NEAR(r.ctrl.last_req.xref[tt::fw::kN][0], r.snap.gnss.x_t_m + 0.2F * tt::fw::kN, 1e-4F);
+  EXPECT_EQ(r.ctrl.prepares, 1U);
+  EXPECT_EQ(r.est.prepares, 1U);
+}
+
+TEST(EstCtrl, ConvergedAfterConfiguredStreakOfFixes) {
+  Rig r;
+  for (std::uint32_t k = 1U; k < tt::fw::EstCtrlConfig{}.converge_cycles; ++k) {
+    EXPECT_FALSE(r.cycle().converged);
+  }
+  EXPECT_TRUE(r.cycle().converged);
+  EXPECT_TRUE(r.cycle(false).converged);  // a missing fix does not reset the streak
+}
+
+TEST(EstCtrl, ControllerFailureHoldsTheNextPlannedInputsThenStops) {
+  Rig r;
+  ASSERT_EQ(r.cycle().cmd.source, RefSource::kNmpc);  // plan: u[j] = (0.1 + 0.01 j, -0.05 - 0.01 j)
+  r.ctrl.feedback_status = Status::kMaxIter;
+  r.ctrl.base_t = 0.3F;  // what a failing solver would have said: must not be used
+  const std::uint32_t hold = tt::fw::EstCtrlConfig{}.max_hold_cycles;
+  for (std::uint32_t k = 1U; k <= hold + 2U; ++k) {
+    const auto& o = r.cycle();
+    EXPECT_TRUE(o.fallback);
+    EXPECT_EQ(o.cmd.source, RefSource::kFallbackHold);
+    EXPECT_EQ(o.fail_consecutive, k);
+    const std::uint32_t idx = k < hold ? k : hold;  // bounded in time: stays at u[hold]
+    EXPECT_EQ(o.hold_index, idx);
+    EXPECT_FLOAT_EQ(o.cmd.delta_t_ref_rad, 0.1F + 0.01F * static_cast<float>(idx));
+    EXPECT_FLOAT_EQ(o.cmd.delta_i_ref_rad, -0.05F - 0.01F * static_cast<float>(idx));
+  }
+  EXPECT_EQ(r.task.fallback_total(), hold + 2U);
+  // Recovery: a good solve resets the count.
+  r.ctrl.feedback_status = Status::kOk;
+  const auto& o = r.cycle();
+  EXPECT_FALSE(o.fallback);
+  EXPECT_EQ(o.fail_consecutive, 0U);
+  EXPECT_FLOAT_EQ(o.cmd.delta_t_ref_rad, 0.3F);
+}
+
+TEST(EstCtrl, EveryNonOkStatusFallsBack) {
+  for (Status s : {Status::kMaxIter, Status::kMinStep, Status::kNaN, Status::kInfeasible, Status::kNotInitialised}) {
+    Rig r;
+    ASSERT_FALSE(r.cycle().fallback);
+    r.ctrl.feedback_status = s;
+    const auto& o = r.cycle();
+    EXPECT_TRUE(o.fallback) << tt::solver::to_string(s);
+    EXPECT_EQ(o.nmpc_status, s);
+  }
+}
+
+TEST(EstCtrl, NonFiniteOrOutOfBoundsPlansNeverLeave) {
+  Rig r;
+  ASSERT_FALSE(r.cycle().fallback);
+  r.ctrl.use_poison = true;
+  r.ctrl.poison = std::numeric_limits<float>::quiet_NaN();
+  auto o = r.cycle();
+  EXPECT_TRUE(o.fallback);
+  EXPECT_TRUE(o.non_finite);
+  EXPECT_TRUE(std::isfinite(o.cmd.delta_t_ref_rad));
+  EXPECT_FLOAT_EQ(o.cmd.delta_t_ref_rad, 0.11F);  // held u[1] of the last valid plan
+  r.ctrl.poison = std::numeric_limits<float>::infinity();
+  EXPECT_TRUE(r.cycle().fallback);
+  // Out of bounds but finite, with ok status: clamped (no fault: bounds are the contract).
+  r.ctrl.poison = 2.0F;
+  o = r.cycle();
+  EXPECT_FALSE(o.fallback);
+  EXPECT_FLOAT_EQ(o.cmd.delta_t_ref_rad, r.geo.delta_t_max_rad);
+  r.ctrl.poison = -2.0F;
+  r.ctrl.base_i = -3.0F;
+  o = r.cycle();
+  EXPECT_FLOAT_EQ(o.cmd.delta_t_ref_rad, -r.geo.delta_t_max_rad);
+  EXPECT_FLOAT_EQ(o.cmd.delta_i_ref_rad, -r.geo.delta_i_max_rad);
+  EXPECT_EQ(r.task.non_finite_total(), 2U);
+}
+
+TEST(EstCtrl, EstimatorFailureOrInsaneEstimateFallsBack) {
+  Rig r;
+  ASSERT_FALSE(r.cycle().fallback);
+  r.est.feedback_status = Status::kNaN;
+  auto o = r.cycle();
+  EXPECT_TRUE(o.fallback);
+  EXPECT_EQ(o.mhe_status, Status::kNaN);
+  EXPECT_EQ(o.est_fail_consecutive, 1U);
+  EXPECT_EQ(r.ctrl.feedbacks, 1U);  // the controller is not run on a failed estimate
+  r.est.feedback_status = Status::kOk;
+  r.est.next.mu = std::numeric_limits<float>::quiet_NaN();  // ok status but NaN inside
+  o = r.cycle();
+  EXPECT_TRUE(o.fallback);
+  EXPECT_TRUE(o.non_finite);
+  r.est.next.mu = 1.0F;
+  r.est.follow_gnss = false;  // estimate 5+ m away from the fix: rejected
+  r.est.next.x[0] = r.snap.gnss.x_t_m + 10.0F;
+  o = r.cycle();
+  EXPECT_TRUE(o.fallback);
+  EXPECT_EQ(o.est_fail_consecutive, 3U);
+  EXPECT_FALSE(o.converged);
+}
+
+TEST(EstCtrl, NoPlanYetHoldsTheMeasuredAngles) {
+  Rig r;
+  r.ctrl.feedback_status = Status::kNaN;
+  r.snap.steer.delta_t_rad = 0.2F;
+  r.snap.steer.delta_i_rad = 0.9F;  // beyond the 25 deg bound: clamped
+  const auto& o = r.cycle();
+  EXPECT_EQ(o.cmd.source, RefSource::kNeutral);
+  EXPECT_FLOAT_EQ(o.cmd.delta_t_ref_rad, 0.2F);
+  EXPECT_FLOAT_EQ(o.cmd.delta_i_ref_rad, r.geo.delta_i_max_rad);
+}
+
+TEST(EstCtrl, UnboundTaskPublishesNeutral) {
+  tt::fw::Path p;
+  ASSERT_EQ(p.build(tt::fw::make_straight(10.0F)), tt::fw::PathStatus::kOk);
+  EstCtrlTask t;
+  t.configure(tt::fw::EstCtrlConfig{}, tt::fw::GuidanceConfig{}, tt::fw::VehicleGeometry{}, &p);
+  SensorSnapshot s{};
+  const auto& o = t.feedback(1000U, s, 1.0F, true);
+  EXPECT_TRUE(o.fallback);
+  EXPECT_EQ(o.cmd.source, RefSource::kNeutral);
+  EXPECT_EQ(o.mhe_status, Status::kNotInitialised);
+}
+
+}  // namespace
