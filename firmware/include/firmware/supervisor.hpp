@@ -20,27 +20,25 @@ inline constexpr std::size_t kModeCount = 5U;
 const char* to_string(Mode m) noexcept;
 
 /// Fault bits (FaultSet is a bit mask of these).
-enum Fault : std::uint32_t {
-  kFaultNone = 0U,
-  kFaultGpsStale = 1U << 0U,        ///< no new fix for longer than the stale timeout
-  kFaultGpsNoRtk = 1U << 1U,        ///< fix present but not RTK-fixed
-  kFaultSteerSensor = 1U << 2U,     ///< tractor steering-angle sensor invalid / out of range
-  kFaultJointSensor = 1U << 3U,     ///< trailer joint-angle sensor invalid / out of range
-  kFaultHitchSensor = 1U << 4U,     ///< hitch-angle (beta) sensor invalid / out of range
-  kFaultSpeedSensor = 1U << 5U,     ///< speed / pedal sensor invalid / out of range
-  kFaultCanLost = 1U << 6U,         ///< no CAN traffic from the actuator nodes / bus-off
-  kFaultEstimator = 1U << 7U,       ///< NMHE returned a non-ok status
-  kFaultController = 1U << 8U,      ///< CeNMPC returned a non-ok status (fallback active)
-  kFaultSolverRepeated = 1U << 9U,  ///< too many consecutive solver failures
-  kFaultOverrun = 1U << 10U,        ///< repeated cycle slips
-  kFaultNotConverged = 1U << 11U,   ///< estimator not converged
-  kFaultConfig = 1U << 12U,         ///< configuration rejected at init
-  kFaultOperatorStop = 1U << 13U,   ///< emergency stop pressed
-  kFaultDegradedTimeout = 1U << 14U,///< stayed DEGRADED longer than allowed
-  kFaultNonFinite = 1U << 15U,      ///< a NaN/Inf reached a solver output and was replaced
-  kFaultEndOfPath = 1U << 16U,      ///< path finished (stop, not an error)
-};
 using FaultSet = std::uint32_t;
+inline constexpr FaultSet kFaultNone = 0U;
+inline constexpr FaultSet kFaultGpsStale = 1U << 0U;        ///< no new fix for longer than the stale timeout
+inline constexpr FaultSet kFaultGpsNoRtk = 1U << 1U;        ///< fix present but not RTK-fixed
+inline constexpr FaultSet kFaultSteerSensor = 1U << 2U;     ///< tractor steering-angle sensor invalid / out of range
+inline constexpr FaultSet kFaultJointSensor = 1U << 3U;     ///< trailer joint-angle sensor invalid / out of range
+inline constexpr FaultSet kFaultHitchSensor = 1U << 4U;     ///< hitch-angle (beta) sensor invalid / out of range
+inline constexpr FaultSet kFaultSpeedSensor = 1U << 5U;     ///< speed / pedal sensor invalid / out of range
+inline constexpr FaultSet kFaultCanLost = 1U << 6U;         ///< no CAN traffic from the actuator nodes / bus-off
+inline constexpr FaultSet kFaultEstimator = 1U << 7U;       ///< NMHE returned a non-ok status
+inline constexpr FaultSet kFaultController = 1U << 8U;      ///< CeNMPC returned a non-ok status (fallback active)
+inline constexpr FaultSet kFaultSolverRepeated = 1U << 9U;  ///< too many consecutive solver failures
+inline constexpr FaultSet kFaultOverrun = 1U << 10U;        ///< repeated cycle slips
+inline constexpr FaultSet kFaultNotConverged = 1U << 11U;   ///< estimator not converged
+inline constexpr FaultSet kFaultConfig = 1U << 12U;         ///< configuration rejected at init
+inline constexpr FaultSet kFaultOperatorStop = 1U << 13U;   ///< emergency stop pressed
+inline constexpr FaultSet kFaultDegradedTimeout = 1U << 14U;///< stayed DEGRADED longer than allowed
+inline constexpr FaultSet kFaultNonFinite = 1U << 15U;      ///< a NaN/Inf reached a solver output and was replaced
+inline constexpr FaultSet kFaultEndOfPath = 1U << 16U;      ///< path finished (stop, not an error)
 
 /// Named timeouts and limits (all times in microseconds).
 struct SupervisorConfig {

@@ -20,3 +20,13 @@ add_test(NAME m7.no_heap_link_guard
   COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target m7_heap_violation)
 set_tests_properties(m7.no_heap_link_guard PROPERTIES LABELS "target;m7;guard" TIMEOUT 300
   PASS_REGULAR_EXPRESSION "undefined reference to `__wrap_(malloc|_Znwj|_Znaj)'")
+
+# 3. Whole-firmware image (tt::fw::App with the real solvers, processor-in-the-loop): links
+#    under the no-heap guard and reports per-task worst cases in instruction-counted ticks.
+add_executable(m7_fw_app fw_app_main.cpp)
+target_link_libraries(m7_fw_app PRIVATE tt::firmware tt::solver tt::drivers tt::board)
+tt_control_path(m7_fw_app)
+tt_mcu_image(m7_fw_app)
+add_test(NAME m7.fw_app COMMAND m7_fw_app)
+set_tests_properties(m7.fw_app PROPERTIES LABELS "target;m7;long" TIMEOUT 600
+  FAIL_REGULAR_EXPRESSION "FAIL|FAULT")
