@@ -30,8 +30,8 @@ inline constexpr Real kTs = 0.2F;     ///< 5 Hz sample time [s]
 // Board -> firmware (inputs, already scaled to SI by the drivers)
 // ---------------------------------------------------------------------------------------
 
-/// GNSS solution quality (NMEA GGA quality indicator mapped).
-enum class FixQuality : std::uint8_t { kNone = 0, kSingle = 1, kDgps = 2, kRtkFloat = 5, kRtkFixed = 4 };
+/// GNSS solution quality, worst to best (same scale as drivers/gnss/types.hpp).
+enum class FixQuality : std::uint8_t { kNone = 0, kSingle = 1, kDgps = 2, kRtkFloat = 3, kRtkFixed = 4 };
 
 /// Dual-antenna RTK-GNSS sample (tractor antenna over the rear-axle centre, trailer antenna
 /// over the trailer axle centre), in local ENU metres. One sample every 200 ms nominally.
