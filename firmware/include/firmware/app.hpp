@@ -127,6 +127,12 @@ class App {
   [[nodiscard]] const MheAdapter& builtin_mhe() const noexcept { return mhe_; }
   [[nodiscard]] const NmpcAdapter& builtin_nmpc() const noexcept { return nmpc_; }
 
+  /// Restart the per-task timing statistics and the delay statistics (after start-up).
+  void reset_timing_stats() noexcept {
+    sched_.reset_timing_stats();
+    tel_.delay_us.reset();
+  }
+
   // Task bodies (entries of kTaskTable).
   static void task_sense(App& a, std::uint64_t now_us) noexcept;
   static void task_supervise(App& a, std::uint64_t now_us) noexcept;

@@ -152,6 +152,18 @@ class Scheduler {
     return slips;
   }
 
+  /// Restart the timing statistics (e.g. after the start-up transient); counts of slips stay.
+  void reset_timing_stats() noexcept {
+    frame_exec_.reset();
+    for (std::size_t i = 0U; i < N; ++i) {
+      stats_[i].exec.reset();
+      stats_[i].start_interval.reset();
+    }
+    for (std::uint32_t p = 0U; p < kHyperPeriodTicks; ++p) {
+      phase_max_ticks_[p] = 0U;
+    }
+  }
+
   [[nodiscard]] std::uint64_t tick() const noexcept { return tick_; }
   [[nodiscard]] const TaskSpec<Ctx>& spec(std::size_t i) const noexcept { return table_[i]; }
   [[nodiscard]] const TaskStats& stats(std::size_t i) const noexcept { return stats_[i]; }

@@ -1,6 +1,6 @@
 // Cortex-M7 firmware image (processor-in-the-loop): the whole firmware (tt::fw::App with the
 // real NMHE + CeNMPC in float32, scheduler, supervisor, 100 Hz fixed-point loops, recorder)
-// runs against a float model of eq. (1) for 30 s of simulated time. Linking it proves the
+// runs against a float model of eq. (1) for 40 s of simulated time. Linking it proves the
 // no-heap guard on the whole firmware; the run reports per-task worst cases in SysTick ticks
 // (under -icount shift=0 one tick = 40 instructions, deterministic) and fails if the vehicle
 // does not engage, leaves the path, or any output is not finite.
@@ -71,7 +71,9 @@ extern "C" int tt_image_main() {
   tt::fw::GnssSample fix{};
   bool engaged = false;
   float max_xte = 0.0F;
-  constexpr std::uint32_t kTicks = 3000U;  // 30 s
+  constexpr std::uint32_t kTicks = 4000U;  // 40 s
+  std::uint32_t startup_worst_frame = 0U;
+  std::uint32_t startup_est_fb = 0U;
   for (std::uint32_t k = 0U; k < kTicks; ++k) {
     const std::uint64_t now = 1000000ULL + 10000ULL * k;
     if (k % 20U == 0U) {
@@ -91,7 +93,13 @@ extern "C" int tt_image_main() {
     in.can.last_rx_us = now;
     in.op.engage = !engaged && g_app.telemetry().ready;
     g_app.tick(now, in, out);
-    engaged = engaged || g_app.mode() == tt::fw::Mode::kEngaged;
+    if (!engaged && g_app.mode() == tt::fw::Mode::kEngaged) {
+      engaged = true;
+      // Start-up transient (NMHE first-window initialisation, cold NMPC start) recorded apart.
+      startup_worst_frame = g_app.scheduler().measured_worst_frame_ticks();
+      startup_est_fb = g_app.task_stats(2U).exec.stats().max;
+      g_app.reset_timing_stats();
+    }
     float vt = out.steer_valve_t.to_float();
     float vi = out.steer_valve_i.to_float();
     float vp = out.throttle_valve.to_float();
@@ -109,6 +117,12 @@ extern "C" int tt_image_main() {
       max_xte = e > max_xte ? e : max_xte;
     }
   }
+  sh::write("start-up (until engage): worst frame ticks ");
+  sh::write_uint(startup_worst_frame);
+  sh::write(" est_fb max_ticks ");
+  sh::write_uint(startup_est_fb);
+  sh::write_line("");
+  sh::write_line("steady state (after engage):");
   for (std::size_t i = 0U; i < tt::fw::App::task_count(); ++i) {
     const auto& st = g_app.task_stats(i);
     sh::write("task ");
@@ -125,7 +139,16 @@ extern "C" int tt_image_main() {
   }
   const auto& nt = g_app.builtin_nmpc().solver().timings();
   const auto& mt = g_app.builtin_mhe().solver().timings();
-  sh::write("nmpc prep/fb max_ticks ");
+  sh::write("delay us n/min/mean/max ");
+  sh::write_uint(g_app.telemetry().delay_us.count);
+  sh::write(" ");
+  sh::write_uint(g_app.telemetry().delay_us.min_or_zero());
+  sh::write(" ");
+  sh::write_uint(g_app.telemetry().delay_us.mean());
+  sh::write(" ");
+  sh::write_uint(g_app.telemetry().delay_us.max);
+  sh::write_line("");
+  sh::write("solver phases incl. start-up: nmpc prep/fb max_ticks ");
   sh::write_uint(nt.prep.stats().max);
   sh::write(" ");
   sh::write_uint(nt.fb.stats().max);
