@@ -75,7 +75,8 @@ InitStatus App::init_common(const AppConfig& cfg, const perf::CycleClock& clock)
   cfg_ = cfg;
   clk_ = clock;
   init_ok_ = false;
-  sched_.init(clock, cfg.slip_warn_interval_ticks);
+  const std::uint32_t lead = cfg.gnss_phase_ticks % kHyperPeriodTicks;
+  sched_.init(clock, cfg.slip_warn_interval_ticks, (kHyperPeriodTicks - lead) % kHyperPeriodTicks);
   sup_.configure(cfg.supervisor);
   rec_.clear();
   tel_ = Telemetry{};
@@ -107,7 +108,7 @@ InitStatus App::init_common(const AppConfig& cfg, const perf::CycleClock& clock)
       !(abs_r(g.l_sign) == 1.0F) ||  // MISRA-DEV DEV-6-2-2-01 the sign is exactly +-1 by configuration !(cfg.guidance.cruise_speed_mps >= 0.0F) ||
       !(cfg.guidance.cruise_speed_mps <= cfg.est_ctrl.v_max_mps) || !(cfg.guidance.degraded_speed_mps >= 0.0F) ||
       !finite(cfg.guidance.lookahead_m) || !(cfg.guidance.min_speed_mps > 0.0F) || cfg.est_ctrl.max_hold_cycles == 0U ||
-      cfg.est_ctrl.max_hold_cycles >= static_cast<std::uint32_t>(kN)) {
+      cfg.est_ctrl.max_hold_cycles >= static_cast<std::uint32_t>(kN) || cfg.gnss_phase_ticks >= kHyperPeriodTicks) {
     return InitStatus::kBadConfig;
   }
   constexpr double kDt = 1.0 / static_cast<double>(kBaseTickHz);

@@ -53,6 +53,10 @@ struct AppConfig {
   solver::NmpcSettings nmpc{};
   solver::MheSettings<float> mhe{};
   std::uint32_t slip_warn_interval_ticks = 100U;  ///< at most one cycle-slip warning per second
+  /// The first tick() after init() is this many base ticks before the 5 Hz phase 0: call
+  /// init() at a GNSS epoch and set it to ceil(receiver latency / 10 ms) so the feedback slice
+  /// runs right after the fix arrives (0..19; measurement-to-command delay, docs/fw.md).
+  std::uint32_t gnss_phase_ticks = 0U;
 };
 
 /// A configuration with the reconstructed figure-8 course (c = 25 m, R = 10 m).

@@ -88,10 +88,12 @@ class Scheduler {
 
   constexpr explicit Scheduler(const TaskSpec<Ctx> (&table)[N]) noexcept : table_(table) {}
 
-  void init(const perf::CycleClock& clk, std::uint32_t warn_interval_ticks) noexcept {
+  /// `first_tick` positions the first base tick in the hyper-period (e.g. so that the 5 Hz
+  /// phase 0 falls a fixed number of ticks after the GNSS epoch).
+  void init(const perf::CycleClock& clk, std::uint32_t warn_interval_ticks, std::uint64_t first_tick = 0U) noexcept {
     clk_ = clk;
     warn_interval_ = warn_interval_ticks;
-    tick_ = 0U;
+    tick_ = first_tick;
     frame_slips_ = 0U;
     missed_ticks_ = 0U;
     have_last_ = false;

@@ -109,3 +109,22 @@ TEST(App, NoHeapInTick) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(App, GnssPhaseShiftsTheFeedbackSlice) {
+  Rig r;
+  tt::fw::AppConfig cfg = tt::fw::default_config();
+  cfg.gnss_phase_ticks = 5U;
+  ASSERT_EQ(r.init(cfg), tt::fw::InitStatus::kOk);
+  r.run(5);
+  EXPECT_EQ(r.est.feedbacks, 0U);
+  r.run(1);
+  EXPECT_EQ(r.est.feedbacks, 1U);  // the 6th tick is phase 0
+  r.run(20);
+  EXPECT_EQ(r.est.feedbacks, 2U);
+  cfg.gnss_phase_ticks = 20U;
+  EXPECT_EQ(r.init(cfg), tt::fw::InitStatus::kBadConfig);
+}
+
+}  // namespace

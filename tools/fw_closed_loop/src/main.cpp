@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"time", "paper"}));
   cli.add_option("--duration", opt.duration_s, "simulated seconds");
   cli.add_option("--gnss-latency", opt.gnss_latency_s, "GNSS latency [s]");
+  cli.add_option("--gnss-phase", opt.config.gnss_phase_ticks, "AppConfig::gnss_phase_ticks (0..19)");
   cli.add_option("--gnss-noise", opt.gnss_noise_m, "GNSS white noise sigma [m]");
   cli.add_option("--offset", opt.start_offset_m, "initial lateral offset [m]");
   cli.add_option("--seed", opt.seed, "noise seed");
