@@ -10,6 +10,8 @@
 #include "firmware/guidance/reference.hpp"
 #include "firmware/messages.hpp"
 #include "firmware/supervisor.hpp"
+#include "solver/mhe_types.hpp"
+#include "solver/nmpc.hpp"
 
 namespace tt::fw {
 
@@ -46,7 +48,15 @@ struct AppConfig {
   SensorLimits sensors{};
   SupervisorConfig supervisor{};
   EstCtrlConfig est_ctrl{};
+  /// Built-in solver settings (geometry, variant and input bounds are overwritten from
+  /// `vehicle` at init so there is one source of truth).
+  solver::NmpcSettings nmpc{};
+  solver::MheSettings<float> mhe{};
   std::uint32_t slip_warn_interval_ticks = 100U;  ///< at most one cycle-slip warning per second
+  /// The first tick() after init() is this many base ticks before the 5 Hz phase 0: call
+  /// init() at a GNSS epoch and set it to ceil(receiver latency / 10 ms) so the feedback slice
+  /// runs right after the fix arrives (0..19; measurement-to-command delay, docs/fw.md).
+  std::uint32_t gnss_phase_ticks = 0U;
 };
 
 /// A configuration with the reconstructed figure-8 course (c = 25 m, R = 10 m).

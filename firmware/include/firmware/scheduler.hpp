@@ -88,10 +88,12 @@ class Scheduler {
 
   constexpr explicit Scheduler(const TaskSpec<Ctx> (&table)[N]) noexcept : table_(table) {}
 
-  void init(const perf::CycleClock& clk, std::uint32_t warn_interval_ticks) noexcept {
+  /// `first_tick` positions the first base tick in the hyper-period (e.g. so that the 5 Hz
+  /// phase 0 falls a fixed number of ticks after the GNSS epoch).
+  void init(const perf::CycleClock& clk, std::uint32_t warn_interval_ticks, std::uint64_t first_tick = 0U) noexcept {
     clk_ = clk;
     warn_interval_ = warn_interval_ticks;
-    tick_ = 0U;
+    tick_ = first_tick;
     frame_slips_ = 0U;
     missed_ticks_ = 0U;
     have_last_ = false;
@@ -150,6 +152,18 @@ class Scheduler {
     }
     ++tick_;
     return slips;
+  }
+
+  /// Restart the timing statistics (e.g. after the start-up transient); counts of slips stay.
+  void reset_timing_stats() noexcept {
+    frame_exec_.reset();
+    for (std::size_t i = 0U; i < N; ++i) {
+      stats_[i].exec.reset();
+      stats_[i].start_interval.reset();
+    }
+    for (std::uint32_t p = 0U; p < kHyperPeriodTicks; ++p) {
+      phase_max_ticks_[p] = 0U;
+    }
   }
 
   [[nodiscard]] std::uint64_t tick() const noexcept { return tick_; }
