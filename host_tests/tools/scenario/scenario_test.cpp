@@ -1,0 +1,138 @@
+// The scenario loader: shipped files load, bad fields give messages that name them.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "scenario/scenario.hpp"
+
+namespace tt::scenario {
+namespace {
+
+const char* const kMinimal = R"(
+[scenario]
+name = "t"
+duration = 10.0
+)";
+
+std::string error_of(const std::string& text) {
+  try {
+    (void)parse(text, "test.toml");
+  } catch (const ScenarioError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ScenarioLoader, MinimalScenarioTakesDefaults) {
+  const Scenario s = parse(kMinimal, "test.toml");
+  EXPECT_EQ(s.name, "t");
+  EXPECT_EQ(s.course_type, "figure8");
+  EXPECT_NEAR(s.course.length(), 170.94, 0.01);
+  EXPECT_EQ(s.controller.reference, "time");
+  EXPECT_EQ(s.epochs(), 51U);
+  EXPECT_DOUBLE_EQ(s.plant.geometry.hitch_offset, 0.9);
+}
+
+TEST(ScenarioLoader, ShippedDefaultIsThePaperRun) {
+  const Scenario s = load_file(std::string(TT_SCENARIO_DIR) + "/paper_figure8.toml");
+  EXPECT_EQ(s.epochs(), 872U);  // epochs 0..871 at 5 Hz over 174.2 s
+  EXPECT_NEAR(s.speed, 1.0, 0.0);
+  const auto p = s.plant_params(s.seed);
+  EXPECT_EQ(p.gps.dropped_epochs.size(), 11U);  // 7 random + a burst of 4 (paper: 11 of 871)
+  EXPECT_EQ(s.plant.terrain.wet_patches.size(), 1U);
+  EXPECT_NEAR(s.plant.trailer_actuator.rate_max, 10.0 * plant::kDeg, 1e-12);
+}
+
+TEST(ScenarioLoader, EveryShippedScenarioLoads) {
+  for (const char* f : {"paper_figure8", "paper_figure8_space_reference", "paper_figure8_hitch_b",
+                        "side_slope", "gps_outage", "straight_line"}) {
+    EXPECT_NO_THROW((void)load_file(std::string(TT_SCENARIO_DIR) + "/" + f + ".toml")) << f;
+  }
+  const Scenario b = load_file(std::string(TT_SCENARIO_DIR) + "/paper_figure8_hitch_b.toml");
+  EXPECT_DOUBLE_EQ(b.plant.geometry.drawbar, 1.1);
+  const Scenario r = load_file(std::string(TT_SCENARIO_DIR) + "/paper_figure8_space_reference.toml");
+  EXPECT_EQ(r.controller.reference, "paper");
+}
+
+TEST(ScenarioLoader, UnknownKeyIsNamedWithItsTableAndLine) {
+  const std::string e = error_of(std::string(kMinimal) + "[sensors.gps]\nnoize = 0.02\n");
+  EXPECT_NE(e.find("[sensors.gps] unknown key 'noize'"), std::string::npos) << e;
+  EXPECT_NE(e.find("line 6"), std::string::npos) << e;
+}
+
+TEST(ScenarioLoader, WrongTypeIsNamed) {
+  const std::string e = error_of(std::string(kMinimal) + "[vehicle]\nspeed = \"fast\"\n");
+  EXPECT_NE(e.find("[vehicle] speed"), std::string::npos) << e;
+  EXPECT_NE(e.find("expected a number, got a string"), std::string::npos) << e;
+}
+
+TEST(ScenarioLoader, OutOfRangeIsNamed) {
+  const std::string e = error_of(std::string(kMinimal) + "[vehicle]\nspeed = -1.0\n");
+  EXPECT_NE(e.find("[vehicle] speed"), std::string::npos) << e;
+  EXPECT_NE(e.find("outside"), std::string::npos) << e;
+  const std::string z = error_of(std::string(kMinimal) + "[actuator.trailer]\nrate_max_deg_s = 0\n");
+  EXPECT_NE(z.find("[actuator.trailer] rate_max_deg_s"), std::string::npos) << z;
+  EXPECT_NE(z.find("must be > 0"), std::string::npos) << z;
+}
+
+TEST(ScenarioLoader, BadEnumListsTheChoices) {
+  const std::string e = error_of(std::string(kMinimal) + "[controller]\nreference = \"space\"\n");
+  EXPECT_NE(e.find("[controller] reference"), std::string::npos) << e;
+  EXPECT_NE(e.find("\"time\", \"paper\""), std::string::npos) << e;
+}
+
+TEST(ScenarioLoader, MissingScenarioTableAndName) {
+  EXPECT_NE(error_of("[course]\ntype = \"figure8\"\n").find("missing table [scenario]"), std::string::npos);
+  EXPECT_NE(error_of("[scenario]\nduration = 5.0\n").find("[scenario] name: is required"), std::string::npos);
+}
+
+TEST(ScenarioLoader, SyntaxErrorGivesLineAndColumn) {
+  const std::string e = error_of("[scenario]\nname = \"x\"\nduration = = 3\n");
+  EXPECT_NE(e.find("test.toml (line 3"), std::string::npos) << e;
+  EXPECT_NE(e.find("TOML syntax error"), std::string::npos) << e;
+}
+
+TEST(ScenarioLoader, SegmentCourseChecksClosureAndArcs) {
+  const std::string open_ok = std::string(kMinimal) +
+                              "[course]\ntype = \"segments\"\n[[course.segment]]\ntype = \"line\"\nlength = 20\n"
+                              "[[course.segment]]\ntype = \"arc\"\nradius = 10\nangle_deg = 90\n";
+  const Scenario s = parse(open_ok, "test.toml");
+  EXPECT_NEAR(s.course.length(), 20.0 + 10.0 * 3.14159265358979 / 2.0, 1e-9);
+  const std::string not_closed = std::string(kMinimal) +
+                                 "[course]\ntype = \"segments\"\nclosed = true\n[[course.segment]]\ntype = \"line\"\nlength = 20\n";
+  EXPECT_NE(error_of(not_closed).find("do not close"), std::string::npos);
+  const std::string bad_arc = std::string(kMinimal) +
+                              "[course]\ntype = \"segments\"\n[[course.segment]]\ntype = \"arc\"\nradius = 10\n";
+  const std::string e = error_of(bad_arc);
+  EXPECT_NE(e.find("[course.segment #1] angle_deg"), std::string::npos) << e;
+}
+
+TEST(ScenarioLoader, FaultsAndBoxesAreValidated) {
+  EXPECT_NE(error_of(std::string(kMinimal) + "[[fault]]\ntype = \"gps_burst\"\nlength = 3\n").find("epoch"),
+            std::string::npos);
+  EXPECT_NE(error_of(std::string(kMinimal) + "[[fault]]\ntype = \"meteor\"\n").find("[fault #1] type"),
+            std::string::npos);
+  EXPECT_NE(error_of(std::string(kMinimal) + "[[terrain.wet_patch]]\nbox = [5, 5, 1, 1]\n").find("x_min < x_max"),
+            std::string::npos);
+  EXPECT_NE(error_of(std::string(kMinimal) + "[sensors.gps]\nrandom_dropouts = 60\n").find("do not fit"),
+            std::string::npos);
+}
+
+TEST(ScenarioLoader, MissingFileIsReported) {
+  try {
+    (void)load_file("/nonexistent/x.toml");
+    FAIL();
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot open"), std::string::npos);
+  }
+}
+
+TEST(ScenarioLoader, DropoutScheduleDependsOnTheSeedOnly) {
+  const Scenario s = load_file(std::string(TT_SCENARIO_DIR) + "/paper_figure8.toml");
+  EXPECT_EQ(s.plant_params(5).gps.dropped_epochs, s.plant_params(5).gps.dropped_epochs);
+  EXPECT_NE(s.plant_params(5).gps.dropped_epochs, s.plant_params(6).gps.dropped_epochs);
+}
+
+}  // namespace
+}  // namespace tt::scenario

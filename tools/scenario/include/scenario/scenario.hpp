@@ -1,0 +1,69 @@
+// Scenario files (TOML) for the closed-loop field run. Format: scenarios/README.md.
+// Every error names the file, the table and the key, and the line where toml++ knows it.
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "course/course.hpp"
+#include "plant/plant.hpp"
+
+namespace tt::scenario {
+
+class ScenarioError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct Fault {
+  enum class Type { GpsBurst, GpsOutage, SteerSensorStuck, SteerSensorOffset };
+  Type type = Type::GpsBurst;
+  std::uint32_t epoch = 0U;   ///< gps_burst: first dropped epoch
+  std::uint32_t length = 0U;  ///< gps_burst: epochs dropped
+  double start = 0.0;         ///< [s]
+  double duration = 0.0;      ///< [s]
+  bool tractor = true;        ///< steer faults: which actuator's sensor
+  double offset = 0.0;        ///< steer_sensor_offset [rad]
+};
+
+struct ControllerChoice {
+  std::string type = "baseline";   ///< "baseline" (tools' pure pursuit) or "firmware" (the App)
+  std::string reference = "time";  ///< "time" (time-consistent, ours) or "paper" (space-based)
+  double look_ahead = 1.6;         ///< paper rule: metres ahead of the front-axle projection
+  std::string trailer_sign = "printed";  ///< controller model of eq. (1): "printed" or "derived"
+};
+
+struct Scenario {
+  std::string file;         ///< where it was loaded from ("" for a string)
+  std::string name;
+  std::string description;
+  double duration = 174.2;  ///< run length [s]
+  std::uint64_t seed = 1U;
+  double acquisition_distance = 10.0;  ///< metric exclusion rule [m travelled]
+  double speed = 1.0;       ///< set speed [m/s]
+  std::string course_type = "figure8";
+  course::Course course{};
+  double start_along = 0.0;      ///< start position along the course [m]
+  double start_lateral = 0.0;    ///< start offset left of the path [m]
+  double start_heading = 0.0;    ///< start heading error [rad]
+  std::string hitch_reading = "A";
+  ControllerChoice controller{};
+  plant::PlantParams plant{};    ///< dropouts are filled by plant_params()
+  std::uint32_t random_dropouts = 0U;
+  std::uint32_t dropout_first_epoch = 0U;
+  std::vector<Fault> faults;
+
+  /// Plant parameters for a seed: copies `plant`, sets the seed, draws the dropout schedule.
+  [[nodiscard]] plant::PlantParams plant_params(std::uint64_t run_seed) const;
+  /// Number of GPS epochs in the run.
+  [[nodiscard]] std::uint32_t epochs() const;
+};
+
+/// Load and validate a scenario file. Throws ScenarioError with a message naming the field.
+[[nodiscard]] Scenario load_file(const std::string& path);
+/// Parse from text (`origin` names it in messages).
+[[nodiscard]] Scenario parse(const std::string& text, const std::string& origin);
+
+}  // namespace tt::scenario
