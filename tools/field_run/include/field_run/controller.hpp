@@ -1,0 +1,71 @@
+// The controller-under-test interface of the closed-loop field run: sensors in, valve
+// commands out, telemetry out. The firmware's App is wired in by one adapter
+// (firmware_adapter.cpp); `BaselineController` is the tools' own simple controller so the
+// harness can run without the firmware. Host-only.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "plant/plant.hpp"
+#include "scenario/scenario.hpp"
+
+namespace tt::field_run {
+
+/// What the controller publishes each tick, for plots (NaN = not available).
+struct Telemetry {
+  bool engaged = false;
+  double ref_delta_t = 0.0;   ///< steering reference of the tractor [rad]
+  double ref_delta_i = 0.0;   ///< steering reference of the trailer joint [rad]
+  double ref_speed = 0.0;     ///< [m/s]
+  bool estimate_valid = false;
+  double est_x = 0.0, est_y = 0.0, est_theta = 0.0;     ///< tractor estimate
+  double est_xi = 0.0, est_yi = 0.0, est_psi = 0.0;     ///< trailer estimate
+  double est_mu = 1.0, est_kappa = 1.0, est_eta = 1.0;  ///< slip coefficients
+  double est_beta = 0.0, est_v = 0.0;
+  std::uint32_t mode = 0U;    ///< controller's own mode number (see its name table)
+};
+
+/// One timing row (microseconds), as in the paper's Table I.
+struct TimingRow {
+  std::string group;   ///< "CeNMPC", "NMHE", "100 Hz loops", "frame"
+  std::string name;    ///< "Preparation", "Feedback", "Overall", ...
+  std::uint64_t count = 0U;
+  double min_us = 0.0, mean_us = 0.0, max_us = 0.0;
+  double budget_us = 0.0;     ///< 0 = no budget
+  std::uint64_t overruns = 0U;
+};
+
+/// Everything the report needs from the controller after a run.
+struct ControllerReport {
+  std::string name;
+  std::string description;
+  std::vector<TimingRow> timing;
+  std::map<std::string, double> counters;   ///< iterations, fallbacks, faults, ...
+  std::vector<std::string> notes;
+};
+
+class ControllerUnderTest {
+ public:
+  virtual ~ControllerUnderTest() = default;
+  /// Configure from the scenario (reference rule, set speed, course). Throws on a bad config.
+  virtual void init(const scenario::Scenario& sc) = 0;
+  /// One 100 Hz tick: the sensors as read at now_us, the valve commands out.
+  virtual void tick(std::uint64_t now_us, const plant::SensorFrame& sensors, plant::PlantCommand& out) = 0;
+  [[nodiscard]] virtual Telemetry telemetry() const = 0;
+  [[nodiscard]] virtual ControllerReport report() const = 0;
+};
+
+/// The tools' own controller: fixed-gain GPS/odometry observer, pure pursuit for the tractor, a
+/// proportional trailer-joint law, PI steering loops and a PI speed cascade. It is NOT the
+/// paper's CeNMPC/NMHE; it exists so the harness, metrics and report run without the firmware.
+[[nodiscard]] std::unique_ptr<ControllerUnderTest> make_baseline();
+
+/// The firmware's App (firmware/include/firmware/app.hpp) behind this interface, or nullptr
+/// with `why` set when this build does not contain the firmware App.
+[[nodiscard]] std::unique_ptr<ControllerUnderTest> make_firmware(std::string& why);
+
+}  // namespace tt::field_run

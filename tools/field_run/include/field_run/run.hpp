@@ -1,0 +1,79 @@
+// The closed-loop field run: plant + controller-under-test + metrics. Host-only.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "field_run/controller.hpp"
+#include "metrics/metrics.hpp"
+#include "plant/plant.hpp"
+#include "scenario/scenario.hpp"
+
+namespace tt::field_run {
+
+/// One 100 Hz row of the time series.
+struct Row {
+  double t = 0.0;
+  plant::Truth truth{};
+  plant::SensorFrame sensors{};
+  plant::PlantCommand command{};
+  Telemetry tel{};
+};
+
+/// Metrics of one tracked point, with and without the acquisition exclusion.
+struct PointMetrics {
+  metrics::SplitStats excluded{};  ///< after acquisition_distance
+  metrics::SplitStats all{};       ///< every sample
+};
+
+struct RunMetrics {
+  PointMetrics tractor{}, trailer{};              ///< true axle-centre positions at the 5 Hz epochs
+  PointMetrics tractor_gps{}, trailer_gps{};      ///< valid GPS fixes (what the paper could measure)
+  double max_ref_delta_t = 0.0, max_ref_delta_i = 0.0;  ///< |references| [rad]
+  double max_delta_t = 0.0, max_delta_i = 0.0;          ///< |actual angles| [rad]
+  std::uint64_t ref_bound_violations = 0U;        ///< ticks with a reference outside +-35 / +-25 deg
+  std::uint32_t gps_epochs = 0U, gps_missing = 0U;
+  double distance = 0.0;                          ///< travelled [m]
+  double laps = 0.0;
+};
+
+struct Goals {
+  double tractor_straight = 0.03, trailer_straight = 0.02, curved = 0.10;  ///< mean distance [m]
+};
+
+struct GoalCheck {
+  std::string name;
+  double value = 0.0, limit = 0.0;
+  bool pass = false;
+};
+
+struct RunOptions {
+  std::uint64_t seed = 0U;      ///< 0: the scenario's seed
+  bool record = true;           ///< keep the 100 Hz time series
+  std::function<void(double fraction)> progress;  ///< called about every 5 % of the run
+};
+
+struct RunResult {
+  std::string scenario, scenario_file, description, reference;
+  std::uint64_t seed = 0U;
+  double duration = 0.0;
+  std::vector<Row> rows;                          ///< 100 Hz (if recorded)
+  std::vector<plant::GpsFix> gps;                 ///< every delivered fix
+  std::vector<metrics::TrackSample> tractor_samples, trailer_samples;  ///< 5 Hz, true positions
+  RunMetrics metrics{};
+  std::vector<GoalCheck> goals;
+  ControllerReport controller{};
+  TimingRow harness_tick{};                       ///< wall time of the controller's tick, measured by the harness
+  double wall_seconds = 0.0;                      ///< whole run, simulation only
+  std::uint64_t plant_steps = 0U;
+};
+
+/// Run the scenario once. Throws std::runtime_error (with a message) on any failure.
+[[nodiscard]] RunResult run(const scenario::Scenario& sc, ControllerUnderTest& ctl, const RunOptions& opt);
+
+/// Evaluate the goals of issue 7 for the default scenario.
+[[nodiscard]] std::vector<GoalCheck> check_goals(const RunMetrics& m, const Goals& g = Goals{});
+
+}  // namespace tt::field_run

@@ -1,0 +1,208 @@
+// field_run: run a scenario in closed loop against the independent plant and write a report
+// folder; or sweep over seeds. Exit codes: 0 ok, 1 error, 2 ran but a goal was missed
+// (with --check-goals).
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <unistd.h>
+#include <exception>
+#include <fmt/format.h>
+#include <iostream>
+#include <memory>
+
+#include "field_run/output.hpp"
+#include "field_run/run.hpp"
+
+namespace {
+
+using namespace tt;
+
+std::unique_ptr<field_run::ControllerUnderTest> make_controller(const std::string& type) {
+  if (type == "baseline") {
+    return field_run::make_baseline();
+  }
+  std::string why;
+  auto c = field_run::make_firmware(why);
+  if (!c) {
+    throw std::runtime_error("controller \"firmware\" is not available: " + why +
+                             ". Run with --controller baseline to check the harness with the tools' own "
+                             "controller (its figures are not the firmware's).");
+  }
+  return c;
+}
+
+std::vector<std::uint64_t> parse_seeds(const std::string& text) {
+  std::vector<std::uint64_t> out;
+  std::size_t pos = 0;
+  while (pos <= text.size()) {
+    const std::size_t comma = text.find(',', pos);
+    const std::string item = text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+    const std::size_t dash = item.find('-');
+    try {
+      if (dash == std::string::npos) {
+        out.push_back(std::stoull(item));
+      } else {
+        const auto a = std::stoull(item.substr(0, dash));
+        const auto b = std::stoull(item.substr(dash + 1));
+        if (b < a || b - a > 100000U) {
+          throw std::runtime_error("bad range");
+        }
+        for (auto s = a; s <= b; ++s) {
+          out.push_back(s);
+        }
+      }
+    } catch (const std::exception&) {
+      throw std::runtime_error("--seeds: cannot read \"" + item + "\" (use e.g. 1-20 or 1,5,9)");
+    }
+    if (comma == std::string::npos) {
+      break;
+    }
+    pos = comma + 1;
+  }
+  for (auto s : out) {
+    if (s == 0U) {
+      throw std::runtime_error("--seeds: seed 0 is reserved (means \"the scenario's seed\")");
+    }
+  }
+  return out;
+}
+
+struct Progress {
+  bool on = true;
+  std::string label;
+  void operator()(double f) const {
+    if (on) {
+      std::fprintf(stderr, "\r%s %3.0f %%", label.c_str(), 100.0 * f);
+      std::fflush(stderr);
+    }
+  }
+  void done() const {
+    if (on) {
+      std::fprintf(stderr, "\r%s 100 %%\n", label.c_str());
+    }
+  }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"field_run: closed-loop field run of the tractor-trailer steering firmware against an "
+               "independent plant (docs/sim.md, scenarios/README.md)"};
+  app.require_subcommand(1);
+  std::string scenario_path, out_dir = "report", controller, reference, seeds_text = "1-10";
+  std::uint64_t seed = 0;
+  bool quiet = false, compare = false, check_goals = false;
+
+  auto* run = app.add_subcommand("run", "run one scenario and write a report folder");
+  run->add_option("scenario", scenario_path, "scenario file (TOML)")->required()->check(CLI::ExistingFile);
+  run->add_option("-o,--out", out_dir, "report folder (created)")->capture_default_str();
+  run->add_option("--seed", seed, "override the scenario's seed (> 0)");
+  run->add_option("--controller", controller, "override the controller: firmware | baseline")
+      ->check(CLI::IsMember({"firmware", "baseline"}));
+  run->add_option("--reference", reference, "override the reference generator: time | paper")
+      ->check(CLI::IsMember({"time", "paper"}));
+  run->add_flag("--compare", compare,
+                "also run the other reference generator; writes <out>/time and <out>/paper side by side");
+  run->add_flag("--check-goals", check_goals, "exit with 2 if a goal of issue 7 is missed");
+  run->add_flag("-q,--quiet", quiet, "no progress indication (it is shown only on a terminal)");
+
+  auto* sweep = app.add_subcommand("sweep", "run a scenario over many seeds and report the spread of the metrics");
+  sweep->add_option("scenario", scenario_path, "scenario file (TOML)")->required()->check(CLI::ExistingFile);
+  sweep->add_option("-o,--out", out_dir, "report folder (created)")->capture_default_str();
+  sweep->add_option("--seeds", seeds_text, "seeds: a range 1-20 or a list 1,5,9")->capture_default_str();
+  sweep->add_option("--controller", controller, "override the controller: firmware | baseline")
+      ->check(CLI::IsMember({"firmware", "baseline"}));
+  sweep->add_option("--reference", reference, "override the reference generator: time | paper")
+      ->check(CLI::IsMember({"time", "paper"}));
+  sweep->add_flag("-q,--quiet", quiet, "no progress indication");
+
+  auto* check = app.add_subcommand("check", "load and validate a scenario file, print its summary");
+  check->add_option("scenario", scenario_path, "scenario file (TOML)")->required()->check(CLI::ExistingFile);
+
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    scenario::Scenario sc = scenario::load_file(scenario_path);
+    if (!controller.empty()) {
+      sc.controller.type = controller;
+    }
+    if (!reference.empty()) {
+      sc.controller.reference = reference;
+    }
+    if (check->parsed()) {
+      std::cout << fmt::format(
+          "{}: \"{}\"\n  course {} ({:.2f} m, {} segments), speed {} m/s, {:.1f} s, {} GPS epochs, seed {}\n"
+          "  controller {} with reference \"{}\", hitch reading {}\n",
+          sc.file, sc.name, sc.course_type, sc.course.length(), sc.course.segments().size(), sc.speed, sc.duration,
+          sc.epochs(), sc.seed, sc.controller.type, sc.controller.reference, sc.hitch_reading);
+      return 0;
+    }
+    if (run->parsed()) {
+      std::vector<std::string> refs{sc.controller.reference};
+      if (compare) {
+        refs = {"time", "paper"};
+      }
+      bool all_pass = true;
+      for (const auto& ref : refs) {
+        scenario::Scenario s = sc;
+        s.controller.reference = ref;
+        auto ctl = make_controller(s.controller.type);
+        Progress prog{!quiet && isatty(2) != 0, fmt::format("{} [{}]", s.name, ref)};
+        field_run::RunOptions opt{};
+        opt.seed = seed;
+        opt.progress = [&prog](double f) { prog(f); };
+        const field_run::RunResult r = field_run::run(s, *ctl, opt);
+        prog.done();
+        const std::string dir = compare ? out_dir + "/" + ref : out_dir;
+        field_run::write_run(r, s, dir);
+        const auto& m = r.metrics;
+        std::cout << fmt::format(
+            "{} [{}, reference {}]: tractor {:.2f} / {:.2f} cm, trailer {:.2f} / {:.2f} cm (straight / curved "
+            "mean distance; paper 6.44 / 49.78 and 3.61 / 41.52); {:.3f} s wall for {:.1f} s -> {}\n",
+            r.scenario, r.controller.name, ref, 100 * m.tractor.excluded.straight.mean_abs,
+            100 * m.tractor.excluded.curved.mean_abs, 100 * m.trailer.excluded.straight.mean_abs,
+            100 * m.trailer.excluded.curved.mean_abs, r.wall_seconds, r.duration, dir);
+        for (const auto& g : r.goals) {
+          if (ref == "time" && !g.pass) {
+            all_pass = false;
+          }
+        }
+      }
+      if (compare) {
+        std::ofstream f(out_dir + "/compare.json");
+        f << nlohmann::json{{"runs", refs}}.dump(2) << "\n";
+        if (!f) {
+          throw std::runtime_error("cannot write " + out_dir + "/compare.json");
+        }
+      }
+      if (check_goals && !all_pass) {
+        std::cerr << "field_run: a goal was missed (see metrics.md)\n";
+        return 2;
+      }
+      return 0;
+    }
+    if (sweep->parsed()) {
+      const auto seeds = parse_seeds(seeds_text);
+      std::vector<field_run::SweepEntry> entries;
+      Progress prog{!quiet && isatty(2) != 0, fmt::format("{} sweep", sc.name)};
+      for (std::size_t i = 0; i < seeds.size(); ++i) {
+        auto ctl = make_controller(sc.controller.type);
+        field_run::RunOptions opt{};
+        opt.seed = seeds[i];
+        opt.record = false;
+        const auto r = field_run::run(sc, *ctl, opt);
+        entries.push_back({seeds[i], field_run::key_metrics(r)});
+        prog(static_cast<double>(i + 1) / static_cast<double>(seeds.size()));
+      }
+      prog.done();
+      field_run::write_sweep(entries, sc.name, out_dir);
+      std::cout << out_dir << "/sweep.md:\n";
+      std::ifstream in(out_dir + "/sweep.md");
+      std::cout << in.rdbuf();
+      return 0;
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "field_run: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 1;
+}

@@ -1,0 +1,164 @@
+#include "field_run/run.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+namespace tt::field_run {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+constexpr double kTick = 0.01;  // 100 Hz controller tick [s]
+
+PointMetrics point_metrics(const std::vector<metrics::TrackSample>& s, double exclude) {
+  return PointMetrics{metrics::split_stats(s, exclude), metrics::split_stats(s, 0.0)};
+}
+}  // namespace
+
+std::vector<GoalCheck> check_goals(const RunMetrics& m, const Goals& g) {
+  std::vector<GoalCheck> out;
+  const auto add = [&](const std::string& name, double v, double lim) {
+    out.push_back(GoalCheck{name, v, lim, v <= lim});
+  };
+  add("tractor mean distance, straights [m]", m.tractor.excluded.straight.mean_abs, g.tractor_straight);
+  add("trailer mean distance, straights [m]", m.trailer.excluded.straight.mean_abs, g.trailer_straight);
+  add("tractor mean distance, curves [m]", m.tractor.excluded.curved.mean_abs, g.curved);
+  add("trailer mean distance, curves [m]", m.trailer.excluded.curved.mean_abs, g.curved);
+  add("steering references outside bounds [ticks]", static_cast<double>(m.ref_bound_violations), 0.0);
+  return out;
+}
+
+RunResult run(const scenario::Scenario& sc, ControllerUnderTest& ctl, const RunOptions& opt) {
+  RunResult r{};
+  r.scenario = sc.name;
+  r.scenario_file = sc.file;
+  r.description = sc.description;
+  r.reference = sc.controller.reference;
+  r.seed = opt.seed != 0U ? opt.seed : sc.seed;
+  r.duration = sc.duration;
+  const plant::PlantParams pp = sc.plant_params(r.seed);
+  const double step_ratio = kTick / pp.dt;
+  const auto steps_per_tick = static_cast<std::uint64_t>(std::llround(step_ratio));
+  if (std::fabs(step_ratio - static_cast<double>(steps_per_tick)) > 1e-9 || steps_per_tick == 0U) {
+    throw std::runtime_error("field run: plant dt must divide the 10 ms controller tick");
+  }
+  const double ticks_per_epoch_d = 1.0 / (pp.gps.rate_hz * kTick);
+  const auto ticks_per_epoch = static_cast<std::uint64_t>(std::llround(ticks_per_epoch_d));
+  if (std::fabs(ticks_per_epoch_d - static_cast<double>(ticks_per_epoch)) > 1e-9 || ticks_per_epoch == 0U) {
+    throw std::runtime_error("field run: the GPS rate must divide 100 Hz (e.g. 5, 10, 20 Hz)");
+  }
+
+  // Start pose: on the course at start_along, offset to the left, heading error added.
+  const course::Course& cs = sc.course;
+  double sx = 0.0, sy = 0.0;
+  cs.point_at(sc.start_along, sx, sy);
+  const double h = cs.heading_at(sc.start_along);
+  plant::InitialState init{};
+  init.x = sx - sc.start_lateral * std::sin(h);
+  init.y = sy + sc.start_lateral * std::cos(h);
+  init.theta = h + sc.start_heading;
+  init.hitch = 0.0;
+  init.speed = sc.speed;
+  plant::Plant plant(pp, init);
+  ctl.init(sc);
+
+  std::size_t t_idx = 0, i_idx = 0;
+  double local = 0.0;
+  cs.locate(sc.start_along, t_idx, local);
+  const auto& g = pp.geometry;
+  const double tl = g.hitch_offset + g.drawbar + g.trailer_length;
+  cs.locate(cs.closed() ? sc.start_along - tl : std::max(0.0, sc.start_along - tl), i_idx, local);
+  course::SegmentTracker trk_t(cs, t_idx), trk_i(cs, i_idx);
+
+  const auto n_ticks = static_cast<std::uint64_t>(std::floor(sc.duration / kTick + 1e-9)) + 1U;
+  if (opt.record) {
+    r.rows.reserve(n_ticks);
+  }
+  RunMetrics& m = r.metrics;
+  double tick_min = 1e300, tick_max = 0.0, tick_sum = 0.0;
+  std::uint64_t last_progress = 0U;
+  const auto wall0 = Clock::now();
+  for (std::uint64_t k = 0; k < n_ticks; ++k) {
+    const double t = static_cast<double>(k) * kTick;
+    for (const auto& f : sc.faults) {
+      const bool active = t >= f.start && t < f.start + f.duration;
+      switch (f.type) {
+        case scenario::Fault::Type::GpsOutage: plant.set_gps_blocked(active); break;
+        case scenario::Fault::Type::SteerSensorStuck: plant.set_steer_sensor_stuck(f.tractor, active); break;
+        case scenario::Fault::Type::SteerSensorOffset:
+          plant.set_extra_steer_offset(f.tractor, active ? f.offset : 0.0);
+          break;
+        case scenario::Fault::Type::GpsBurst: break;  // in the dropout schedule
+      }
+    }
+    const plant::SensorFrame sens = plant.take_sensors();
+    const plant::Truth& tr = plant.truth();
+    if (k % ticks_per_epoch == 0U) {
+      r.tractor_samples.push_back(metrics::TrackSample{t, tr.distance, trk_t.update(tr.x, tr.y)});
+      r.trailer_samples.push_back(metrics::TrackSample{t, tr.distance, trk_i.update(tr.trailer_x, tr.trailer_y)});
+    }
+    plant::PlantCommand cmd{};
+    const auto c0 = Clock::now();
+    ctl.tick(static_cast<std::uint64_t>(std::llround(t * 1e6)), sens, cmd);
+    const double us = std::chrono::duration<double, std::micro>(Clock::now() - c0).count();
+    tick_min = std::min(tick_min, us);
+    tick_max = std::max(tick_max, us);
+    tick_sum += us;
+    if (!std::isfinite(cmd.tractor_valve) || !std::isfinite(cmd.trailer_valve) || !std::isfinite(cmd.pedal_valve)) {
+      throw std::runtime_error("field run: the controller produced a non-finite valve command at t = " +
+                               std::to_string(t) + " s");
+    }
+    const Telemetry tel = ctl.telemetry();
+    m.max_ref_delta_t = std::max(m.max_ref_delta_t, std::fabs(tel.ref_delta_t));
+    m.max_ref_delta_i = std::max(m.max_ref_delta_i, std::fabs(tel.ref_delta_i));
+    m.max_delta_t = std::max(m.max_delta_t, std::fabs(tr.delta_t));
+    m.max_delta_i = std::max(m.max_delta_i, std::fabs(tr.delta_i));
+    if (std::fabs(tel.ref_delta_t) > 35.0 * plant::kDeg + 1e-9 || std::fabs(tel.ref_delta_i) > 25.0 * plant::kDeg + 1e-9) {
+      ++m.ref_bound_violations;
+    }
+    if (opt.record) {
+      r.rows.push_back(Row{t, tr, sens, cmd, tel});
+    }
+    for (std::uint64_t j = 0; j < steps_per_tick; ++j) {
+      plant.step(cmd);
+    }
+    if (opt.progress && (k - last_progress) * 20U >= n_ticks) {
+      last_progress = k;
+      opt.progress(static_cast<double>(k) / static_cast<double>(n_ticks));
+    }
+  }
+  r.wall_seconds = std::chrono::duration<double>(Clock::now() - wall0).count();
+  r.plant_steps = plant.steps();
+  r.harness_tick = TimingRow{"harness", "controller tick (wall time)", n_ticks, tick_min,
+                             tick_sum / static_cast<double>(n_ticks), tick_max, kTick * 1e6, 0U};
+  r.gps = plant.gps_log();
+  const double ex = sc.acquisition_distance;
+  m.tractor = point_metrics(r.tractor_samples, ex);
+  m.trailer = point_metrics(r.trailer_samples, ex);
+  // The same metric on the valid GPS fixes (noise, bias and roll shift included).
+  std::vector<metrics::TrackSample> gt, gi;
+  course::SegmentTracker gtt(cs, t_idx), gti(cs, i_idx);
+  for (const auto& f : r.gps) {
+    if (f.epoch >= r.tractor_samples.size()) {
+      continue;
+    }
+    ++m.gps_epochs;
+    if (!f.valid) {
+      ++m.gps_missing;
+      continue;
+    }
+    const double d = r.tractor_samples[f.epoch].distance;
+    gt.push_back(metrics::TrackSample{f.time, d, gtt.update(f.tractor_x, f.tractor_y)});
+    gi.push_back(metrics::TrackSample{f.time, d, gti.update(f.trailer_x, f.trailer_y)});
+  }
+  m.tractor_gps = point_metrics(gt, ex);
+  m.trailer_gps = point_metrics(gi, ex);
+  m.distance = plant.truth().distance;
+  m.laps = m.distance / cs.length();
+  r.goals = check_goals(m);
+  r.controller = ctl.report();
+  return r;
+}
+
+}  // namespace tt::field_run
