@@ -1,0 +1,259 @@
+// The firmware's App (firmware/include/firmware/app.hpp) as a controller-under-test: the one
+// adapter between the plant's sensor frame and the App's SensorInputs / ActuatorOutputs.
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <limits>
+#include <stdexcept>
+
+#include "board/cycle_clock.hpp"
+#include "field_run/controller.hpp"
+#include "firmware/app.hpp"
+
+namespace tt::field_run {
+
+namespace {
+
+struct Acc {
+  std::uint64_t n = 0U;
+  double min = std::numeric_limits<double>::infinity(), max = 0.0, sum = 0.0;
+  void add(double v) {
+    ++n;
+    min = std::min(min, v);
+    max = std::max(max, v);
+    sum += v;
+  }
+  TimingRow row(const std::string& g, const std::string& name, double budget = 0.0, std::uint64_t over = 0U) const {
+    return TimingRow{g, name, n, n ? min : 0.0, n ? sum / static_cast<double>(n) : 0.0, max, budget, over};
+  }
+};
+
+/// 12-bit ADC counts for an angle over +-range (what the recorder logs as raw counts).
+std::uint16_t counts(double angle, double range) {
+  const double c = std::round((std::clamp(angle / range, -1.0, 1.0) + 1.0) * 0.5 * 4095.0);
+  return static_cast<std::uint16_t>(c);
+}
+
+fw::PathSpec to_path(const course::Course& c, double run_distance) {
+  fw::PathSpec p{};
+  const auto& segs = c.segments();
+  p.x0_m = static_cast<float>(segs.front().x0);
+  p.y0_m = static_cast<float>(segs.front().y0);
+  p.heading0_rad = static_cast<float>(segs.front().heading0);
+  // A closed course is unrolled into laps so the firmware's open path covers the whole run.
+  double covered = 0.0;
+  std::size_t k = 0;
+  while (p.count < fw::kMaxSegments) {
+    const course::Segment& s = segs[k % segs.size()];
+    p.seg[p.count] = fw::SegmentSpec{static_cast<float>(s.length), static_cast<float>(s.curvature())};
+    ++p.count;
+    covered += s.length;
+    ++k;
+    if (k % segs.size() == 0U && (!c.closed() || covered > run_distance)) {
+      break;
+    }
+  }
+  if (c.closed() && covered <= run_distance) {
+    throw std::runtime_error(fmt::format("firmware path: the run ({:.0f} m) needs more than {} segments of the "
+                                         "closed course",
+                                         run_distance, fw::kMaxSegments));
+  }
+  return p;
+}
+
+class FirmwareController final : public ControllerUnderTest {
+ public:
+  FirmwareController() : app_(std::make_unique<fw::App>()) {}
+
+  void init(const scenario::Scenario& sc) override {
+    board::cycle_clock_init();
+    clock_ = board::cycle_clock();
+    fw::AppConfig cfg = fw::default_config();
+    cfg.path = to_path(sc.course, 1.3 * sc.duration * sc.speed + sc.start_along);
+    // The path starts where the course starts; a run starting further along is not supported
+    // by the firmware's path (it acquires from its start).
+    cfg.guidance.generator = sc.controller.reference == "paper" ? fw::RefGenerator::kPaperLookahead
+                                                                : fw::RefGenerator::kTimeConsistent;
+    cfg.guidance.lookahead_m = static_cast<float>(sc.controller.look_ahead);
+    cfg.guidance.cruise_speed_mps = static_cast<float>(sc.speed);
+    cfg.vehicle.L_t_m = static_cast<float>(sc.plant.geometry.wheelbase);
+    cfg.vehicle.L_i_m = static_cast<float>(sc.plant.geometry.trailer_length);
+    // l stays 1.1 m as printed (PAPER-NOTES item 2); only the sign is a variant.
+    cfg.vehicle.l_sign = sc.controller.trailer_sign == "derived" ? -1.0F : 1.0F;
+    const fw::InitStatus st = app_->init(cfg, clock_);
+    if (st != fw::InitStatus::kOk) {
+      throw std::runtime_error(std::string("firmware App::init failed: ") + fw::to_string(st) +
+                               (st == fw::InitStatus::kNoSolvers
+                                    ? " (this build of the firmware binds no NMHE/CeNMPC; nothing to run)"
+                                    : ""));
+    }
+  }
+
+  void tick(std::uint64_t now_us, const plant::SensorFrame& s, plant::PlantCommand& out) override {
+    fw::SensorInputs in{};
+    if (s.gps_new) {
+      ++seq_;
+      last_fix_ = s.gps;
+      have_fix_ = true;
+    }
+    if (have_fix_) {
+      in.gnss.t_us = static_cast<std::uint64_t>(std::llround(last_fix_.time * 1e6));
+      in.gnss.seq = seq_;
+      in.gnss.quality = last_fix_.valid ? fw::FixQuality::kRtkFixed : fw::FixQuality::kNone;
+      in.gnss.tractor_valid = last_fix_.valid;
+      in.gnss.trailer_valid = last_fix_.valid;
+      in.gnss.x_t_m = static_cast<float>(last_fix_.tractor_x);
+      in.gnss.y_t_m = static_cast<float>(last_fix_.tractor_y);
+      in.gnss.x_i_m = static_cast<float>(last_fix_.trailer_x);
+      in.gnss.y_i_m = static_cast<float>(last_fix_.trailer_y);
+    }
+    in.steer.t_us = now_us;
+    in.steer.delta_t_valid = in.steer.delta_i_valid = in.steer.beta_valid = true;
+    in.steer.delta_t_rad = static_cast<float>(s.steer_tractor);
+    in.steer.delta_i_rad = static_cast<float>(s.steer_trailer);
+    in.steer.beta_rad = static_cast<float>(s.hitch);
+    in.speed.t_us = now_us;
+    in.speed.speed_valid = in.speed.pedal_valid = true;
+    in.speed.v_mps = static_cast<float>(s.wheel_speed);
+    in.speed.pedal_pos = static_cast<float>(s.pedal);
+    in.can.last_rx_us = now_us;
+    in.raw.steer_pot_counts = counts(s.steer_tractor, 45.0 * plant::kDeg);
+    in.raw.joint_counts = counts(s.steer_trailer, 45.0 * plant::kDeg);
+    in.raw.hitch_counts = counts(s.hitch, 90.0 * plant::kDeg);
+    // The operator: engages as soon as the firmware reports ready (a rising edge), once.
+    const fw::Telemetry& t0 = app_->telemetry();
+    const bool want_engage = !engage_sent_ && t0.ready && app_->mode() == fw::Mode::kStandby;
+    in.op.engage = want_engage;
+    if (want_engage) {
+      engage_sent_ = true;
+      engage_us_ = now_us;
+    }
+    fw::ActuatorOutputs o{};
+    app_->tick(now_us, in, o);
+    out.tractor_valve = o.steer_valve_t.to_double();
+    out.trailer_valve = o.steer_valve_i.to_double();
+    out.pedal_valve = o.throttle_valve.to_double();
+    if (o.safe_stop) {
+      ++safe_stop_ticks_;
+    }
+    // Per-cycle solver timing (the App publishes the last cycle's figures).
+    const fw::Telemetry& t = app_->telemetry();
+    if (t.est_ctrl.cmd.seq != last_cmd_seq_) {
+      last_cmd_seq_ = t.est_ctrl.cmd.seq;
+      const auto& mt = t.est_ctrl.mhe_times;
+      const auto& nt = t.est_ctrl.nmpc_times;
+      const double mp = clock_.to_us(mt.prepare_ticks), mf = clock_.to_us(mt.feedback_ticks);
+      const double np = clock_.to_us(nt.prepare_ticks), nf = clock_.to_us(nt.feedback_ticks);
+      mhe_prep_.add(mp);
+      mhe_fb_.add(mf);
+      mhe_all_.add(mp + mf);
+      nmpc_prep_.add(np);
+      nmpc_fb_.add(nf);
+      nmpc_all_.add(np + nf);
+      both_.add(mp + mf + np + nf);
+      mhe_iter_.add(static_cast<double>(mt.iterations));
+      nmpc_iter_.add(static_cast<double>(nt.iterations));
+      if (t.est_ctrl.fallback) {
+        ++fallback_cycles_;
+      }
+    }
+  }
+
+  [[nodiscard]] Telemetry telemetry() const override {
+    const fw::Telemetry& t = app_->telemetry();
+    Telemetry o{};
+    o.engaged = t.mode == fw::Mode::kEngaged || t.mode == fw::Mode::kDegraded;
+    o.ref_delta_t = t.applied_ref.delta_t_ref_rad;
+    o.ref_delta_i = t.applied_ref.delta_i_ref_rad;
+    o.ref_speed = t.applied_ref.speed_ref_mps;
+    const fw::EstimateMsg& e = t.est_ctrl.est;
+    o.estimate_valid = e.converged;
+    o.est_x = e.x[0];
+    o.est_y = e.x[1];
+    o.est_theta = e.x[2];
+    o.est_xi = e.x[3];
+    o.est_yi = e.x[4];
+    o.est_psi = e.x[5];
+    o.est_mu = e.mu;
+    o.est_kappa = e.kappa;
+    o.est_eta = e.eta;
+    o.est_beta = e.beta_rad;
+    o.est_v = e.v_mps;
+    o.mode = static_cast<std::uint32_t>(t.mode);
+    return o;
+  }
+
+  [[nodiscard]] ControllerReport report() const override {
+    const fw::Telemetry& t = app_->telemetry();
+    ControllerReport r{};
+    r.name = "firmware";
+    r.description = "tt::fw::App (scheduler, supervisor, NMHE + CeNMPC task, fixed-point loops) in closed loop";
+    r.timing.push_back(nmpc_prep_.row("CeNMPC", "Preparation"));
+    r.timing.push_back(nmpc_fb_.row("CeNMPC", "Feedback"));
+    r.timing.push_back(nmpc_all_.row("CeNMPC", "Overall (per-cycle total)"));
+    r.timing.push_back(mhe_prep_.row("NMHE", "Preparation"));
+    r.timing.push_back(mhe_fb_.row("NMHE", "Estimation"));
+    r.timing.push_back(mhe_all_.row("NMHE", "Overall (per-cycle total)"));
+    r.timing.push_back(both_.row("NMHE + CeNMPC", "in series, per cycle"));
+    const double tick_us = clock_.hz > 0U ? 1e6 / static_cast<double>(clock_.hz) : 0.0;
+    for (std::size_t i = 0; i < fw::App::task_count(); ++i) {
+      const auto& spec = app_->task_spec(i);
+      const auto& st = app_->task_stats(i).exec.stats();
+      const std::string group = spec.divider == 1U ? "100 Hz loops" : "5 Hz tasks";
+      r.timing.push_back(TimingRow{group, spec.name, st.count, st.min_or_zero() * tick_us,
+                                   static_cast<double>(st.mean()) * tick_us, st.max * tick_us,
+                                   static_cast<double>(spec.budget_us), app_->task_stats(i).slips});
+    }
+    const auto& fe = app_->scheduler().frame_exec().stats();
+    r.timing.push_back(TimingRow{"frame", "whole 10 ms frame", fe.count, fe.min_or_zero() * tick_us,
+                                 static_cast<double>(fe.mean()) * tick_us, fe.max * tick_us, 10000.0,
+                                 app_->scheduler().frame_slips()});
+    r.counters["frame_utilisation_max_pct"] = fe.max * tick_us / 100.0;
+    r.counters["frame_utilisation_mean_pct"] = static_cast<double>(fe.mean()) * tick_us / 100.0;
+    r.counters["nmpc_iterations_min"] = nmpc_iter_.n ? nmpc_iter_.min : 0.0;
+    r.counters["nmpc_iterations_mean"] = nmpc_iter_.n ? nmpc_iter_.sum / static_cast<double>(nmpc_iter_.n) : 0.0;
+    r.counters["nmpc_iterations_max"] = nmpc_iter_.max;
+    r.counters["nmhe_iterations_mean"] = mhe_iter_.n ? mhe_iter_.sum / static_cast<double>(mhe_iter_.n) : 0.0;
+    r.counters["nmhe_iterations_max"] = mhe_iter_.max;
+    r.counters["solver_fallbacks"] = t.solver_fallbacks;
+    r.counters["fallback_cycles_seen"] = static_cast<double>(fallback_cycles_);
+    r.counters["non_finite_replaced"] = t.non_finite_replaced;
+    r.counters["cycle_slips_total"] = t.slips_total;
+    r.counters["missed_ticks"] = t.missed_ticks;
+    r.counters["sensor_faults_gnss"] = t.sensor_faults.gnss;
+    r.counters["sensor_faults_steer"] = t.sensor_faults.steer;
+    r.counters["faults_latched_mask"] = t.faults_latched;
+    r.counters["safe_stop_ticks"] = static_cast<double>(safe_stop_ticks_);
+    r.counters["engaged_at_s"] = engage_sent_ ? static_cast<double>(engage_us_) * 1e-6 : -1.0;
+    r.counters["final_mode"] = static_cast<double>(t.mode);
+    r.counters["measurement_to_command_delay_max_us"] = t.delay_us.max;
+    r.counters["recorder_records"] = static_cast<double>(app_->recorder().export_size());
+    r.notes.push_back(std::string("final mode ") + fw::to_string(t.mode) + ", last event " + fw::to_string(t.last_event));
+    r.notes.push_back(
+        "Timings come from the board's cycle clock (host: CLOCK_MONOTONIC_RAW). The simulation drives the "
+        "scheduler with simulated time, so the interval (jitter) counters measure back-to-back host calls and "
+        "are not reported; a target or PIL log gives them.");
+    return r;
+  }
+
+ private:
+  std::unique_ptr<fw::App> app_;
+  perf::CycleClock clock_{};
+  std::uint32_t seq_ = 0U;
+  plant::GpsFix last_fix_{};
+  bool have_fix_ = false;
+  bool engage_sent_ = false;
+  std::uint64_t engage_us_ = 0U;
+  std::uint32_t last_cmd_seq_ = 0U;
+  std::uint64_t safe_stop_ticks_ = 0U, fallback_cycles_ = 0U;
+  Acc mhe_prep_, mhe_fb_, mhe_all_, nmpc_prep_, nmpc_fb_, nmpc_all_, both_, mhe_iter_, nmpc_iter_;
+};
+
+}  // namespace
+
+std::unique_ptr<ControllerUnderTest> make_firmware(std::string& why) {
+  why.clear();
+  return std::make_unique<FirmwareController>();
+}
+
+}  // namespace tt::field_run
