@@ -120,6 +120,8 @@ class Baseline final : public ControllerUnderTest {
     r.timing.push_back(loop_time_.row("100 Hz loops", "tick (guidance included)", 10000.0));
     r.counters["gps_fixes"] = static_cast<double>(fixes_);
     r.counters["gps_missing"] = static_cast<double>(missing_);
+    r.notes.push_back("The baseline has no reference-generator choice: [controller] reference and look_ahead do "
+                      "not change its runs.");
     return r;
   }
 
