@@ -1,0 +1,5 @@
+tt_add_gtest(test_tools_field_run SOURCES field_run_test.cpp LIBS tt::field_run)
+target_compile_definitions(test_tools_field_run PRIVATE TT_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+# The closed-loop goal check of issue 7 with the firmware in the loop (a whole default run).
+tt_add_gtest(test_tools_field_run_closed_loop SOURCES closed_loop_test.cpp LIBS tt::field_run LABELS closed_loop)
+target_compile_definitions(test_tools_field_run_closed_loop PRIVATE TT_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
