@@ -262,6 +262,22 @@ def timing_table(r):
         lines.append("| --- | --- |")
         for k, v in sorted(c["counters"].items()):
             lines.append(f"| {k} | {v:g} |")
+    ra = r["m"].get("recorder_audit")
+    if ra:
+        lines.append("")
+        lines.append(f"The same figures taken from the flight-recorder log (`recorder.bin`, {ra['records']} records, "
+                     f"{ra['dropped']} dropped; `field_run audit recorder.bin` gives this table for any log):")
+        lines.append("")
+        lines.append("| group | phase | n | min (ms) | avg (ms) | max (ms) |")
+        lines.append("| --- | --- | --- | --- | --- | --- |")
+        for t in ra["timing"]:
+            lines.append(f"| {t['group']} | {t['name']} | {t['count']} | {t['min_us'] / 1000:.4f} | "
+                         f"{t['mean_us'] / 1000:.4f} | {t['max_us'] / 1000:.4f} |")
+        lines.append("")
+        lines.append("| log counter | value |")
+        lines.append("| --- | --- |")
+        for k, v in sorted(ra["counters"].items()):
+            lines.append(f"| {k} | {v:g} |")
     for n in c.get("notes", []):
         lines.append("")
         lines.append(f"- {n}")

@@ -3,3 +3,6 @@ target_compile_definitions(test_tools_field_run PRIVATE TT_SCENARIO_DIR="${PROJE
 # The closed-loop goal check of issue 7 with the firmware in the loop (a whole default run).
 tt_add_gtest(test_tools_field_run_closed_loop SOURCES closed_loop_test.cpp LIBS tt::field_run LABELS closed_loop)
 target_compile_definitions(test_tools_field_run_closed_loop PRIVATE TT_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+if(TARGET tt::firmware AND EXISTS ${PROJECT_SOURCE_DIR}/firmware/include/firmware/recorder.hpp)
+  tt_add_gtest(test_tools_field_run_audit SOURCES audit_test.cpp LIBS tt::field_run tt::firmware)
+endif()

@@ -159,6 +159,12 @@ class FirmwareController final : public ControllerUnderTest {
     }
   }
 
+  [[nodiscard]] std::vector<std::uint8_t> flight_log() const override {
+    std::vector<std::uint8_t> out(app_->recorder().export_size());
+    out.resize(app_->recorder().export_to(out.data(), out.size()));
+    return out;
+  }
+
   [[nodiscard]] Telemetry telemetry() const override {
     const fw::Telemetry& t = app_->telemetry();
     Telemetry o{};
@@ -208,6 +214,7 @@ class FirmwareController final : public ControllerUnderTest {
     r.timing.push_back(TimingRow{"frame", "whole 10 ms frame", fe.count, fe.min_or_zero() * tick_us,
                                  static_cast<double>(fe.mean()) * tick_us, fe.max * tick_us, 10000.0,
                                  app_->scheduler().frame_slips()});
+    r.counters["clock_hz"] = clock_.hz;
     r.counters["frame_utilisation_max_pct"] = fe.max * tick_us / 100.0;
     r.counters["frame_utilisation_mean_pct"] = static_cast<double>(fe.mean()) * tick_us / 100.0;
     r.counters["nmpc_iterations_min"] = nmpc_iter_.n ? nmpc_iter_.min : 0.0;

@@ -9,6 +9,7 @@
 #include <iostream>
 #include <memory>
 
+#include "field_run/audit.hpp"
 #include "field_run/output.hpp"
 #include "field_run/run.hpp"
 
@@ -118,7 +119,26 @@ int main(int argc, char** argv) {
   auto* check = app.add_subcommand("check", "load and validate a scenario file, print its summary");
   check->add_option("scenario", scenario_path, "scenario file (TOML)")->required()->check(CLI::ExistingFile);
 
+  std::string log_path;
+  double clock_hz = 1e9;
+  auto* audit = app.add_subcommand("audit", "timing audit (Table I form) of a flight-recorder log, e.g. from a vehicle");
+  audit->add_option("log", log_path, "flight-recorder export (recorder.bin)")->required()->check(CLI::ExistingFile);
+  audit->add_option("--clock-hz", clock_hz, "cycle-counter frequency of the board that wrote the log "
+                                            "(Linux board 1e9, mps2 SysTick 25e6)")
+      ->capture_default_str();
+
   CLI11_PARSE(app, argc, argv);
+
+  if (audit->parsed()) {
+    try {
+      const auto a = field_run::audit_log(field_run::read_binary(log_path), clock_hz);
+      std::cout << field_run::audit_markdown(a, log_path);
+      return 0;
+    } catch (const std::exception& e) {
+      std::cerr << "field_run: error: " << e.what() << "\n";
+      return 1;
+    }
+  }
 
   try {
     scenario::Scenario sc = scenario::load_file(scenario_path);

@@ -1,5 +1,7 @@
 #include "field_run/output.hpp"
 
+#include "field_run/audit.hpp"
+
 #include <sys/utsname.h>
 
 #include <cmath>
@@ -287,7 +289,21 @@ void write_run(const RunResult& r, const scenario::Scenario& sc, const std::stri
       f << fmt::format("{:.2f},{:.5f},{:.5f},{:.4f}\n", s, x, y, sc.course.curvature_at(std::min(s, len - 1e-9)));
     }
   }
-  open_out(dir + "/metrics.json") << to_json(r).dump(2) << "\n";
+  nlohmann::json j = to_json(r);
+  if (!r.flight_log.empty()) {
+    auto f = open_out(dir + "/recorder.bin");
+    f.write(reinterpret_cast<const char*>(r.flight_log.data()), static_cast<std::streamsize>(r.flight_log.size()));
+    // The same timing figures taken from the flight-recorder log (as for a log from a vehicle).
+    const double hz = r.controller.counters.count("clock_hz") ? r.controller.counters.at("clock_hz") : 1e9;
+    const LogAudit a = audit_log(r.flight_log, hz);
+    open_out(dir + "/recorder_audit.md") << audit_markdown(a, r.scenario);
+    nlohmann::json rows = nlohmann::json::array();
+    for (const auto& t : a.timing) {
+      rows.push_back(timing_json(t));
+    }
+    j["recorder_audit"] = {{"records", a.records}, {"dropped", a.dropped}, {"timing", rows}, {"counters", a.counters}};
+  }
+  open_out(dir + "/metrics.json") << j.dump(2) << "\n";
   open_out(dir + "/metrics.md") << metrics_markdown(r);
   open_out(dir + "/timing.md") << timing_markdown(r);
 }

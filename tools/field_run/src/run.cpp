@@ -158,6 +158,7 @@ RunResult run(const scenario::Scenario& sc, ControllerUnderTest& ctl, const RunO
   m.laps = m.distance / cs.length();
   r.goals = check_goals(m);
   r.controller = ctl.report();
+  r.flight_log = ctl.flight_log();
   return r;
 }
 

@@ -57,6 +57,8 @@ class ControllerUnderTest {
   virtual void tick(std::uint64_t now_us, const plant::SensorFrame& sensors, plant::PlantCommand& out) = 0;
   [[nodiscard]] virtual Telemetry telemetry() const = 0;
   [[nodiscard]] virtual ControllerReport report() const = 0;
+  /// The controller's flight-recorder export after the run (empty if it has none).
+  [[nodiscard]] virtual std::vector<std::uint8_t> flight_log() const { return {}; }
 };
 
 /// The tools' own controller: fixed-gain GPS/odometry observer, pure pursuit for the tractor, a

@@ -65,6 +65,7 @@ struct RunResult {
   RunMetrics metrics{};
   std::vector<GoalCheck> goals;
   ControllerReport controller{};
+  std::vector<std::uint8_t> flight_log;           ///< the controller's recorder export (may be empty)
   TimingRow harness_tick{};                       ///< wall time of the controller's tick, measured by the harness
   double wall_seconds = 0.0;                      ///< whole run, simulation only
   std::uint64_t plant_steps = 0U;
