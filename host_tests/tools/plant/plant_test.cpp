@@ -97,6 +97,25 @@ TEST(PlantChain, LeftSteerFirstSwingsTheHitchRight) {
   EXPECT_LT(plant.truth().hitch_y, 0.0);   // RJ1 swung to the right of the start line
 }
 
+TEST(PlantChain, PositiveJointAngleShiftsTheTrailerRightByDrawbarSine) {
+  // Driving straight, delta_i held at +10 deg: the trailer yaws back to the travel direction
+  // and ends offset to the right by d sin(delta_i), the drawbar pointing left (phi = delta_i,
+  // beta = -delta_i). The printed eq. (1) with beta held constant over the horizon predicts a
+  // continuing left turn instead (docs/sim.md, "What the closed loop showed").
+  for (const Geometry& g : {Geometry::reading_a(), Geometry::reading_b()}) {
+    Plant plant(quiet_params(g), InitialState{0.0, 0.0, 0.0, 0.0, 1.0});
+    const double di = 10.0 * kDeg;
+    for (int k = 0; k < 30000; ++k) {
+      plant.step(hold(plant, 0.0, di));
+    }
+    const Truth& tr = plant.truth();
+    EXPECT_NEAR(tr.delta_i, di, 1e-3);
+    EXPECT_NEAR(tr.psi, 0.0, 1e-4);
+    EXPECT_NEAR(tr.beta, -di, 1e-3);
+    EXPECT_NEAR(tr.trailer_y, -g.drawbar * std::sin(di), 1e-3);
+  }
+}
+
 TEST(Actuator, DeadTimeThenLagThenRateLimit) {
   ActuatorParams p{};
   p.dead_time = 0.1;

@@ -46,7 +46,7 @@ TEST(ScenarioLoader, ShippedDefaultIsThePaperRun) {
 
 TEST(ScenarioLoader, EveryShippedScenarioLoads) {
   for (const char* f : {"paper_figure8", "paper_figure8_space_reference", "paper_figure8_hitch_b",
-                        "side_slope", "gps_outage", "straight_line"}) {
+                        "side_slope", "gps_outage", "straight_line", "ideal_plant"}) {
     EXPECT_NO_THROW((void)load_file(std::string(TT_SCENARIO_DIR) + "/" + f + ".toml")) << f;
   }
   const Scenario b = load_file(std::string(TT_SCENARIO_DIR) + "/paper_figure8_hitch_b.toml");
