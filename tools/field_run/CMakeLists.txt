@@ -22,3 +22,20 @@ tt_host_tool(tt_field_run)
 add_executable(field_run src/main.cpp)
 target_link_libraries(field_run PRIVATE tt::field_run CLI11::CLI11)
 tt_host_tool(field_run)
+
+# The default field run and its report in one command:
+#   cmake --build --preset host-release --target field_run_report   -> <build>/report/report.html
+# Debian's python3 carries matplotlib; a python3 earlier on the PATH (pyenv, venv) may not.
+find_program(TT_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT TT_PYTHON3)
+  find_program(TT_PYTHON3 NAMES python3)
+endif()
+if(TT_PYTHON3)
+  add_custom_target(field_run_report
+    COMMAND field_run run ${PROJECT_SOURCE_DIR}/scenarios/paper_figure8.toml --compare -o ${CMAKE_BINARY_DIR}/report
+    COMMAND ${TT_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/report/make_report.py ${CMAKE_BINARY_DIR}/report
+    DEPENDS field_run
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+    COMMENT "Field run of scenarios/paper_figure8.toml and its report in ${CMAKE_BINARY_DIR}/report"
+    USES_TERMINAL)
+endif()

@@ -227,6 +227,31 @@ def metric_table(runs):
     return "\n".join(lines)
 
 
+MODES = {0: "INIT", 1: "STANDBY", 2: "ENGAGED", 3: "DEGRADED", 4: "SAFE_STOP"}
+
+
+def mode_summary(r):
+    """Time spent in each firmware mode (the baseline reports mode 0 throughout)."""
+    ts = r["ts"]
+    if r["m"]["controller"]["name"] != "firmware":
+        return ""
+    dt = float(ts["t"][1] - ts["t"][0]) if len(ts["t"]) > 1 else 0.01
+    parts = []
+    for code, name in MODES.items():
+        n = int(np.sum(ts["mode"] == code))
+        if n:
+            parts.append(f"{name} {n * dt:.1f} s")
+    first = {}
+    for code in (2, 3, 4):
+        idx = np.nonzero(ts["mode"] == code)[0]
+        if len(idx):
+            first[MODES[code]] = f"{ts['t'][idx[0]]:.1f} s"
+    s = "Firmware modes: " + ", ".join(parts) + "."
+    if first:
+        s += " First entered: " + ", ".join(f"{k} at {v}" for k, v in first.items()) + "."
+    return s
+
+
 def goals_table(r):
     lines = ["| goal | value | limit | result |", "| --- | --- | --- | --- |"]
     for g in r["m"]["goals"]:
@@ -370,6 +395,7 @@ def build(report_dir):
           f"**{ctl['name']}** - {ctl['description']}", "",
           f"GPS: {main['m']['gps']['missing']} of {main['m']['gps']['epochs']} epochs missing. Travelled "
           f"{main['m']['travel']['distance_m']:.1f} m.", "",
+          *[x for k, r in runs for x in (f"{LABEL.get(k, k)}: {mode_summary(r)}", "") if mode_summary(r)],
           "## Path-following metrics", "",
           "Mean Euclidean distance to the path (exact per segment, with segment tracking), true axle-centre "
           "positions at the 5 Hz epochs, after the acquisition exclusion (samples before the tractor has "

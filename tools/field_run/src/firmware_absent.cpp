@@ -3,7 +3,7 @@
 
 namespace tt::field_run {
 
-std::unique_ptr<ControllerUnderTest> make_firmware(std::string& why) {
+std::unique_ptr<ControllerUnderTest> make_firmware(std::string& why, ClockMode /*clock*/) {
   why = "this build does not contain the firmware App (firmware/include/firmware/app.hpp is missing)";
   return nullptr;
 }

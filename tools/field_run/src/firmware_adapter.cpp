@@ -61,13 +61,22 @@ fw::PathSpec to_path(const course::Course& c, double run_distance) {
   return p;
 }
 
+// Simulated time in ns for the virtual clock (one App per process uses it at a time).
+std::uint64_t g_virtual_ns = 0U;
+std::uint32_t virtual_now() { return static_cast<std::uint32_t>(g_virtual_ns & 0xFFFFFFFFULL); }
+
 class FirmwareController final : public ControllerUnderTest {
  public:
-  FirmwareController() : app_(std::make_unique<fw::App>()) {}
+  explicit FirmwareController(ClockMode mode) : app_(std::make_unique<fw::App>()), mode_(mode) {}
 
   void init(const scenario::Scenario& sc) override {
-    board::cycle_clock_init();
-    clock_ = board::cycle_clock();
+    if (mode_ == ClockMode::Real) {
+      board::cycle_clock_init();
+      clock_ = board::cycle_clock();
+    } else {
+      g_virtual_ns = 0U;
+      clock_ = perf::CycleClock{&virtual_now, 1000000000U};
+    }
     fw::AppConfig cfg = fw::default_config();
     cfg.path = to_path(sc.course, 1.3 * sc.duration * sc.speed + sc.start_along);
     // The path starts where the course starts; a run starting further along is not supported
@@ -90,6 +99,9 @@ class FirmwareController final : public ControllerUnderTest {
   }
 
   void tick(std::uint64_t now_us, const plant::SensorFrame& s, plant::PlantCommand& out) override {
+    if (mode_ == ClockMode::Virtual) {
+      g_virtual_ns = now_us * 1000U;
+    }
     fw::SensorInputs in{};
     if (s.gps_new) {
       ++seq_;
@@ -236,15 +248,23 @@ class FirmwareController final : public ControllerUnderTest {
     r.counters["measurement_to_command_delay_max_us"] = t.delay_us.max;
     r.counters["recorder_records"] = static_cast<double>(app_->recorder().export_size());
     r.notes.push_back(std::string("final mode ") + fw::to_string(t.mode) + ", last event " + fw::to_string(t.last_event));
-    r.notes.push_back(
-        "Timings come from the board's cycle clock (host: CLOCK_MONOTONIC_RAW). The simulation drives the "
-        "scheduler with simulated time, so the interval (jitter) counters measure back-to-back host calls and "
-        "are not reported; a target or PIL log gives them.");
+    if (mode_ == ClockMode::Real) {
+      r.notes.push_back(
+          "Clock: real (the board's cycle clock, host CLOCK_MONOTONIC_RAW). The simulation calls the ticks "
+          "back to back, faster than real time, so the scheduler's interval (jitter) counters measure host "
+          "calls and are not reported; a target or PIL log gives them. The supervisor's overrun handling reacts "
+          "to these real times, so a loaded host can change the run.");
+    } else {
+      r.notes.push_back(
+          "Clock: virtual (simulated time): execution times read 0 and no overrun can occur; the timing rows "
+          "are not measurements. Use --clock real for the timing audit.");
+    }
     return r;
   }
 
  private:
   std::unique_ptr<fw::App> app_;
+  ClockMode mode_ = ClockMode::Real;
   perf::CycleClock clock_{};
   std::uint32_t seq_ = 0U;
   plant::GpsFix last_fix_{};
@@ -258,9 +278,9 @@ class FirmwareController final : public ControllerUnderTest {
 
 }  // namespace
 
-std::unique_ptr<ControllerUnderTest> make_firmware(std::string& why) {
+std::unique_ptr<ControllerUnderTest> make_firmware(std::string& why, ClockMode clock) {
   why.clear();
-  return std::make_unique<FirmwareController>();
+  return std::make_unique<FirmwareController>(clock);
 }
 
 }  // namespace tt::field_run

@@ -17,12 +17,13 @@ namespace {
 
 using namespace tt;
 
-std::unique_ptr<field_run::ControllerUnderTest> make_controller(const std::string& type) {
+std::unique_ptr<field_run::ControllerUnderTest> make_controller(const std::string& type, const std::string& clock) {
   if (type == "baseline") {
     return field_run::make_baseline();
   }
   std::string why;
-  auto c = field_run::make_firmware(why);
+  auto c = field_run::make_firmware(why, clock == "virtual" ? field_run::ClockMode::Virtual
+                                                            : field_run::ClockMode::Real);
   if (!c) {
     throw std::runtime_error("controller \"firmware\" is not available: " + why +
                              ". Run with --controller baseline to check the harness with the tools' own "
@@ -90,6 +91,7 @@ int main(int argc, char** argv) {
                "independent plant (docs/sim.md, scenarios/README.md)"};
   app.require_subcommand(1);
   std::string scenario_path, out_dir = "report", controller, reference, seeds_text = "1-10";
+  std::string clock_run = "real", clock_sweep = "virtual";
   std::uint64_t seed = 0;
   bool quiet = false, compare = false, check_goals = false;
 
@@ -103,6 +105,11 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"time", "paper"}));
   run->add_flag("--compare", compare,
                 "also run the other reference generator; writes <out>/time and <out>/paper side by side");
+  run->add_option("--clock", clock_run,
+                  "firmware cycle clock: real (timing audit; overrun handling sees host load) or virtual "
+                  "(simulated time: deterministic, no timing)")
+      ->check(CLI::IsMember({"real", "virtual"}))
+      ->capture_default_str();
   run->add_flag("--check-goals", check_goals, "exit with 2 if a goal of issue 7 is missed");
   run->add_flag("-q,--quiet", quiet, "no progress indication (it is shown only on a terminal)");
 
@@ -114,6 +121,9 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"firmware", "baseline"}));
   sweep->add_option("--reference", reference, "override the reference generator: time | paper")
       ->check(CLI::IsMember({"time", "paper"}));
+  sweep->add_option("--clock", clock_sweep, "firmware cycle clock: virtual (deterministic) or real")
+      ->check(CLI::IsMember({"real", "virtual"}))
+      ->capture_default_str();
   sweep->add_flag("-q,--quiet", quiet, "no progress indication");
 
   auto* check = app.add_subcommand("check", "load and validate a scenario file, print its summary");
@@ -165,7 +175,7 @@ int main(int argc, char** argv) {
       for (const auto& ref : refs) {
         scenario::Scenario s = sc;
         s.controller.reference = ref;
-        auto ctl = make_controller(s.controller.type);
+        auto ctl = make_controller(s.controller.type, clock_run);
         Progress prog{!quiet && isatty(2) != 0, fmt::format("{} [{}]", s.name, ref)};
         field_run::RunOptions opt{};
         opt.seed = seed;
@@ -205,7 +215,7 @@ int main(int argc, char** argv) {
       std::vector<field_run::SweepEntry> entries;
       Progress prog{!quiet && isatty(2) != 0, fmt::format("{} sweep", sc.name)};
       for (std::size_t i = 0; i < seeds.size(); ++i) {
-        auto ctl = make_controller(sc.controller.type);
+        auto ctl = make_controller(sc.controller.type, clock_sweep);
         field_run::RunOptions opt{};
         opt.seed = seeds[i];
         opt.record = false;

@@ -66,8 +66,17 @@ class ControllerUnderTest {
 /// paper's CeNMPC/NMHE; it exists so the harness, metrics and report run without the firmware.
 [[nodiscard]] std::unique_ptr<ControllerUnderTest> make_baseline();
 
+/// Which cycle clock the firmware's timing probes and overrun supervision read.
+///  Real:    the board's clock (host: CLOCK_MONOTONIC_RAW): real execution times for the timing
+///           audit; the supervisor's overrun handling then depends on the host's load, so two
+///           runs can differ.
+///  Virtual: the simulated time (1 GHz ticks of simulated time, which does not advance during a
+///           tick): every execution time reads 0, no overrun can occur, the run is deterministic.
+enum class ClockMode { Real, Virtual };
+
 /// The firmware's App (firmware/include/firmware/app.hpp) behind this interface, or nullptr
 /// with `why` set when this build does not contain the firmware App.
-[[nodiscard]] std::unique_ptr<ControllerUnderTest> make_firmware(std::string& why);
+[[nodiscard]] std::unique_ptr<ControllerUnderTest> make_firmware(std::string& why,
+                                                                 ClockMode clock = ClockMode::Real);
 
 }  // namespace tt::field_run
