@@ -156,15 +156,24 @@ class FirmwareController final : public ControllerUnderTest {
       const auto& nt = t.est_ctrl.nmpc_times;
       const double mp = clock_.to_us(mt.prepare_ticks), mf = clock_.to_us(mt.feedback_ticks);
       const double np = clock_.to_us(nt.prepare_ticks), nf = clock_.to_us(nt.feedback_ticks);
-      mhe_prep_.add(mp);
-      mhe_fb_.add(mf);
-      mhe_all_.add(mp + mf);
-      nmpc_prep_.add(np);
-      nmpc_fb_.add(nf);
-      nmpc_all_.add(np + nf);
-      both_.add(mp + mf + np + nf);
-      mhe_iter_.add(static_cast<double>(mt.iterations));
-      nmpc_iter_.add(static_cast<double>(nt.iterations));
+      // Only cycles in which the solver ran (a feedback took time) enter its rows; cycles the
+      // supervisor skipped (STANDBY, SAFE_STOP) are counted apart.
+      if (mt.feedback_ticks > 0U) {
+        mhe_prep_.add(mp);
+        mhe_fb_.add(mf);
+        mhe_all_.add(mp + mf);
+        mhe_iter_.add(static_cast<double>(mt.iterations));
+      }
+      if (nt.feedback_ticks > 0U) {
+        nmpc_prep_.add(np);
+        nmpc_fb_.add(nf);
+        nmpc_all_.add(np + nf);
+        nmpc_iter_.add(static_cast<double>(nt.iterations));
+      }
+      if (mt.feedback_ticks > 0U || nt.feedback_ticks > 0U) {
+        both_.add(mp + mf + np + nf);
+      }
+      ++cycles_;
       if (t.est_ctrl.fallback) {
         ++fallback_cycles_;
       }
@@ -227,6 +236,7 @@ class FirmwareController final : public ControllerUnderTest {
                                  static_cast<double>(fe.mean()) * tick_us, fe.max * tick_us, 10000.0,
                                  app_->scheduler().frame_slips()});
     r.counters["clock_hz"] = clock_.hz;
+    r.counters["est_ctrl_cycles"] = static_cast<double>(cycles_);
     r.counters["frame_utilisation_max_pct"] = fe.max * tick_us / 100.0;
     r.counters["frame_utilisation_mean_pct"] = static_cast<double>(fe.mean()) * tick_us / 100.0;
     r.counters["nmpc_iterations_min"] = nmpc_iter_.n ? nmpc_iter_.min : 0.0;
@@ -272,7 +282,7 @@ class FirmwareController final : public ControllerUnderTest {
   bool engage_sent_ = false;
   std::uint64_t engage_us_ = 0U;
   std::uint32_t last_cmd_seq_ = 0U;
-  std::uint64_t safe_stop_ticks_ = 0U, fallback_cycles_ = 0U;
+  std::uint64_t safe_stop_ticks_ = 0U, fallback_cycles_ = 0U, cycles_ = 0U;
   Acc mhe_prep_, mhe_fb_, mhe_all_, nmpc_prep_, nmpc_fb_, nmpc_all_, both_, mhe_iter_, nmpc_iter_;
 };
 
