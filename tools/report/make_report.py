@@ -394,12 +394,13 @@ def build(report_dir):
           f"Scenario file `{sc['file']}`, seed {sc['seed']}, {sc['duration_s']:.1f} s simulated. Controller: "
           f"**{ctl['name']}** - {ctl['description']}", "",
           f"GPS: {main['m']['gps']['missing']} of {main['m']['gps']['epochs']} epochs missing. Travelled "
-          f"{main['m']['travel']['distance_m']:.1f} m.", "",
+          f"{main['m']['travel']['distance_m']:.1f} m; {main['m'].get('standstill_samples', 0)} samples at a "
+          "standstill (less than 2 cm travelled since the previous sample), left out of the headline figures.", "",
           *[x for k, r in runs for x in (f"{LABEL.get(k, k)}: {mode_summary(r)}", "") if mode_summary(r)],
           "## Path-following metrics", "",
           "Mean Euclidean distance to the path (exact per segment, with segment tracking), true axle-centre "
           "positions at the 5 Hz epochs, after the acquisition exclusion (samples before the tractor has "
-          "travelled the scenario's `acquisition_distance` are left out). Values in cm; columns per "
+          "travelled the scenario's `acquisition_distance` are left out, and so are samples at a standstill). Values in cm; columns per "
           "reference generator: " + ", ".join(f"`{k}` = {LABEL.get(k, k)}" for k, _ in runs) + ".", "",
           metric_table(runs), "",
           f"## Goals (issue 7), {LABEL.get(main_key, main_key)}", "", goals_table(main), "",

@@ -55,6 +55,12 @@ TEST(SplitStats, SplitsByMatchedSegmentAndExcludesAcquisition) {
   EXPECT_NEAR(excl.straight.mean_abs, 0.03, 1e-12);
   EXPECT_NEAR(excl.straight.mean_signed, -0.01, 1e-12);
   EXPECT_EQ(excl.all.n, 3U);
+  auto still = samples;
+  still[2].standstill = true;  // the sample at x = 9 is a stopped vehicle
+  const SplitStats moving = split_stats(still, 2.0, true);
+  EXPECT_EQ(moving.straight.n, 1U);
+  EXPECT_NEAR(moving.straight.mean_abs, 0.02, 1e-12);
+  EXPECT_EQ(split_stats(still, 2.0, false).straight.n, 2U);
 }
 
 TEST(Track, RejectsMismatchedSeries) {

@@ -91,6 +91,7 @@ nlohmann::json to_json(const RunResult& r) {
                  {"max_delta_t_deg", m.max_delta_t / kDeg},         {"max_delta_i_deg", m.max_delta_i / kDeg},
                  {"ref_bound_violations", m.ref_bound_violations}};
   j["gps"] = {{"epochs", m.gps_epochs}, {"missing", m.gps_missing}};
+  j["standstill_samples"] = m.standstill_samples;
   j["travel"] = {{"distance_m", m.distance}, {"laps", m.laps}};
   nlohmann::json goals = nlohmann::json::array();
   for (const auto& g : r.goals) {
@@ -164,8 +165,9 @@ std::string metrics_markdown(const RunResult& r) {
   row2("tractor", "curved", m.tractor_gps.excluded.curved);
   row2("trailer", "straight", m.trailer_gps.excluded.straight);
   row2("trailer", "curved", m.trailer_gps.excluded.curved);
-  s += fmt::format("\nGPS: {} of {} epochs missing. Travelled {:.1f} m ({:.2f} laps).\n", m.gps_missing,
-                   m.gps_epochs, m.distance, m.laps);
+  s += fmt::format("\nGPS: {} of {} epochs missing. Travelled {:.1f} m ({:.2f} laps); {} samples at a standstill "
+                   "(left out of the headline figures).\n",
+                   m.gps_missing, m.gps_epochs, m.distance, m.laps, m.standstill_samples);
   s += fmt::format(
       "Steering: max |reference| {:.2f} deg (tractor, bound 35) and {:.2f} deg (trailer, bound 25); max |actual| "
       "{:.2f} / {:.2f} deg; {} ticks with a reference outside its bound.\n",
@@ -266,13 +268,13 @@ void write_run(const RunResult& r, const scenario::Scenario& sc, const std::stri
   }
   {
     auto f = open_out(dir + "/samples.csv");
-    f << "t,distance,excluded,tractor_segment,tractor_curved,tractor_lateral,trailer_segment,trailer_curved,"
+    f << "t,distance,excluded,standstill,tractor_segment,tractor_curved,tractor_lateral,trailer_segment,trailer_curved,"
          "trailer_lateral\n";
     for (std::size_t k = 0; k < r.tractor_samples.size(); ++k) {
       const auto& a = r.tractor_samples[k];
       const auto& b = r.trailer_samples[k];
-      f << fmt::format("{:.2f},{:.4f},{},{},{},{:.6f},{},{},{:.6f}\n", a.time, a.distance,
-                       a.distance < sc.acquisition_distance ? 1 : 0, a.match.index,
+      f << fmt::format("{:.2f},{:.4f},{},{},{},{},{:.6f},{},{},{:.6f}\n", a.time, a.distance,
+                       a.distance < sc.acquisition_distance ? 1 : 0, a.standstill ? 1 : 0, a.match.index,
                        a.match.kind == course::Kind::Arc ? 1 : 0, a.match.lateral, b.match.index,
                        b.match.kind == course::Kind::Arc ? 1 : 0, b.match.lateral);
     }

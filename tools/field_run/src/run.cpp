@@ -11,8 +11,11 @@ namespace {
 using Clock = std::chrono::steady_clock;
 constexpr double kTick = 0.01;  // 100 Hz controller tick [s]
 
+/// Standstill rule: less than 2 cm travelled since the previous 5 Hz sample (0.1 m/s).
+constexpr double kStandstill = 0.02;
+
 PointMetrics point_metrics(const std::vector<metrics::TrackSample>& s, double exclude) {
-  return PointMetrics{metrics::split_stats(s, exclude), metrics::split_stats(s, 0.0)};
+  return PointMetrics{metrics::split_stats(s, exclude, true), metrics::split_stats(s, 0.0, false)};
 }
 }  // namespace
 
@@ -95,8 +98,11 @@ RunResult run(const scenario::Scenario& sc, ControllerUnderTest& ctl, const RunO
     const plant::SensorFrame sens = plant.take_sensors();
     const plant::Truth& tr = plant.truth();
     if (k % ticks_per_epoch == 0U) {
-      r.tractor_samples.push_back(metrics::TrackSample{t, tr.distance, trk_t.update(tr.x, tr.y)});
-      r.trailer_samples.push_back(metrics::TrackSample{t, tr.distance, trk_i.update(tr.trailer_x, tr.trailer_y)});
+      const bool still = !r.tractor_samples.empty() && tr.distance - r.tractor_samples.back().distance < kStandstill;
+      r.tractor_samples.push_back(metrics::TrackSample{t, tr.distance, trk_t.update(tr.x, tr.y), still});
+      r.trailer_samples.push_back(
+          metrics::TrackSample{t, tr.distance, trk_i.update(tr.trailer_x, tr.trailer_y), still});
+      m.standstill_samples += still ? 1U : 0U;
     }
     plant::PlantCommand cmd{};
     const auto c0 = Clock::now();
@@ -149,8 +155,9 @@ RunResult run(const scenario::Scenario& sc, ControllerUnderTest& ctl, const RunO
       continue;
     }
     const double d = r.tractor_samples[f.epoch].distance;
-    gt.push_back(metrics::TrackSample{f.time, d, gtt.update(f.tractor_x, f.tractor_y)});
-    gi.push_back(metrics::TrackSample{f.time, d, gti.update(f.trailer_x, f.trailer_y)});
+    const bool still = r.tractor_samples[f.epoch].standstill;
+    gt.push_back(metrics::TrackSample{f.time, d, gtt.update(f.tractor_x, f.tractor_y), still});
+    gi.push_back(metrics::TrackSample{f.time, d, gti.update(f.trailer_x, f.trailer_y), still});
   }
   m.tractor_gps = point_metrics(gt, ex);
   m.trailer_gps = point_metrics(gi, ex);

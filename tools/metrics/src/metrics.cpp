@@ -47,10 +47,10 @@ ErrorStats compute_stats(const std::vector<double>& errors) {
   return s;
 }
 
-SplitStats split_stats(const std::vector<TrackSample>& samples, double exclude_below) {
+SplitStats split_stats(const std::vector<TrackSample>& samples, double exclude_below, bool skip_standstill) {
   std::vector<double> st, cu, all;
   for (const auto& s : samples) {
-    if (s.distance < exclude_below) {
+    if (s.distance < exclude_below || (skip_standstill && s.standstill)) {
       continue;
     }
     (s.match.kind == course::Kind::Line ? st : cu).push_back(s.match.lateral);

@@ -24,7 +24,7 @@ struct Row {
 
 /// Metrics of one tracked point, with and without the acquisition exclusion.
 struct PointMetrics {
-  metrics::SplitStats excluded{};  ///< after acquisition_distance
+  metrics::SplitStats excluded{};  ///< after acquisition_distance, standstill samples left out
   metrics::SplitStats all{};       ///< every sample
 };
 
@@ -35,6 +35,7 @@ struct RunMetrics {
   double max_delta_t = 0.0, max_delta_i = 0.0;          ///< |actual angles| [rad]
   std::uint64_t ref_bound_violations = 0U;        ///< ticks with a reference outside +-35 / +-25 deg
   std::uint32_t gps_epochs = 0U, gps_missing = 0U;
+  std::uint32_t standstill_samples = 0U;          ///< 5 Hz samples with < 2 cm travelled since the last
   double distance = 0.0;                          ///< travelled [m]
   double laps = 0.0;
 };

@@ -29,6 +29,7 @@ struct TrackSample {
   double time = 0.0;
   double distance = 0.0;   ///< travelled by the tractor when sampled [m]
   course::Match match{};
+  bool standstill = false; ///< the tractor did not move since the previous sample (see split_stats)
 };
 
 /// Split by the matched segment's kind.
@@ -38,8 +39,11 @@ struct SplitStats {
   ErrorStats all{};
 };
 
-/// Stats over samples; samples with distance < `exclude_below` are left out (0 = keep all).
-[[nodiscard]] SplitStats split_stats(const std::vector<TrackSample>& samples, double exclude_below);
+/// Stats over samples; samples with distance < `exclude_below` are left out (0 = keep all), and
+/// with `skip_standstill` also the samples flagged standstill (a stopped vehicle is not following
+/// the path: after a safe stop it would repeat one error for the rest of the run).
+[[nodiscard]] SplitStats split_stats(const std::vector<TrackSample>& samples, double exclude_below,
+                                     bool skip_standstill = false);
 
 /// Track a sequence of points along a course (segment tracking from start_index).
 [[nodiscard]] std::vector<TrackSample> track(const course::Course& course, std::size_t start_index,
