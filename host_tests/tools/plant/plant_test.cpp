@@ -114,6 +114,15 @@ TEST(PlantChain, PositiveJointAngleShiftsTheTrailerRightByDrawbarSine) {
     EXPECT_NEAR(tr.beta, -di, 1e-3);
     EXPECT_NEAR(tr.trailer_y, -g.drawbar * std::sin(di), 1e-3);
   }
+  // the flipped convention (diagnostic) mirrors it: the trailer ends left
+  Geometry flipped = Geometry::reading_b();
+  flipped.joint_sign = -1.0;
+  Plant plant(quiet_params(flipped), InitialState{0.0, 0.0, 0.0, 0.0, 1.0});
+  for (int k = 0; k < 30000; ++k) {
+    plant.step(hold(plant, 0.0, 10.0 * kDeg));
+  }
+  EXPECT_NEAR(plant.truth().trailer_y, flipped.drawbar * std::sin(10.0 * kDeg), 1e-3);
+  EXPECT_NEAR(plant.truth().beta, 10.0 * kDeg, 1e-3);
 }
 
 TEST(Actuator, DeadTimeThenLagThenRateLimit) {

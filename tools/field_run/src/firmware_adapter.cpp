@@ -34,29 +34,21 @@ std::uint16_t counts(double angle, double range) {
   return static_cast<std::uint16_t>(c);
 }
 
-fw::PathSpec to_path(const course::Course& c, double run_distance) {
+fw::PathSpec to_path(const course::Course& c) {
   fw::PathSpec p{};
   const auto& segs = c.segments();
+  if (segs.size() > fw::kMaxSegments) {
+    throw std::runtime_error(fmt::format("firmware path: the course has {} segments, the firmware takes at most {}",
+                                         segs.size(), fw::kMaxSegments));
+  }
   p.x0_m = static_cast<float>(segs.front().x0);
   p.y0_m = static_cast<float>(segs.front().y0);
   p.heading0_rad = static_cast<float>(segs.front().heading0);
-  // A closed course is unrolled into laps so the firmware's open path covers the whole run.
-  double covered = 0.0;
-  std::size_t k = 0;
-  while (p.count < fw::kMaxSegments) {
-    const course::Segment& s = segs[k % segs.size()];
+  // One lap: the firmware's path is open and it stops at its end (end-of-path). Unrolling a
+  // closed course into laps would give the firmware's tracker identical, overlapping segments.
+  for (const course::Segment& s : segs) {
     p.seg[p.count] = fw::SegmentSpec{static_cast<float>(s.length), static_cast<float>(s.curvature())};
     ++p.count;
-    covered += s.length;
-    ++k;
-    if (k % segs.size() == 0U && (!c.closed() || covered > run_distance)) {
-      break;
-    }
-  }
-  if (c.closed() && covered <= run_distance) {
-    throw std::runtime_error(fmt::format("firmware path: the run ({:.0f} m) needs more than {} segments of the "
-                                         "closed course",
-                                         run_distance, fw::kMaxSegments));
   }
   return p;
 }
@@ -78,7 +70,7 @@ class FirmwareController final : public ControllerUnderTest {
       clock_ = perf::CycleClock{&virtual_now, 1000000000U};
     }
     fw::AppConfig cfg = fw::default_config();
-    cfg.path = to_path(sc.course, 1.3 * sc.duration * sc.speed + sc.start_along);
+    cfg.path = to_path(sc.course);
     // The path starts where the course starts; a run starting further along is not supported
     // by the firmware's path (it acquires from its start).
     cfg.guidance.generator = sc.controller.reference == "paper" ? fw::RefGenerator::kPaperLookahead

@@ -146,7 +146,7 @@ Plant::Env Plant::environment() const noexcept {
   e.roll_t = roll_t_gm_.value();
   e.roll_i = roll_i_gm_.value();
   const Geometry& g = p_.geometry;
-  const double psi = phi_ - act_i_.angle();
+  const double psi = phi_ - g.joint_sign * act_i_.angle();
   const double tx = x_ - g.hitch_offset * std::cos(theta_) - g.drawbar * std::cos(phi_) -
                     g.trailer_length * std::cos(psi);
   const double ty = y_ - g.hitch_offset * std::sin(theta_) - g.drawbar * std::sin(phi_) -
@@ -196,11 +196,12 @@ Plant::Deriv Plant::f(double theta, double phi, double v, double dt_angle, doubl
   const double vhx = d.x + g.hitch_offset * d.theta * std::sin(theta);
   const double vhy = d.y - g.hitch_offset * d.theta * std::cos(theta);
   // Trailer axle: no velocity across the direction psi + beta_T (psi = phi - delta_i).
-  const double psi = phi - di;
+  const double sdi = g.joint_sign * di;  // the joint's rotation of the trailer against the drawbar
+  const double psi = phi - sdi;
   const double mx = -std::sin(psi + e.beta_t);
   const double my = std::cos(psi + e.beta_t);
-  const double num = vhx * mx + vhy * my + g.trailer_length * di_rate * std::cos(e.beta_t);
-  const double den = g.drawbar * std::cos(di - e.beta_t) + g.trailer_length * std::cos(e.beta_t);
+  const double num = vhx * mx + vhy * my + g.trailer_length * g.joint_sign * di_rate * std::cos(e.beta_t);
+  const double den = g.drawbar * std::cos(sdi - e.beta_t) + g.trailer_length * std::cos(e.beta_t);
   d.phi = num / den;
   return d;
 }
@@ -259,7 +260,7 @@ void Plant::update_truth(const Env& e, double theta_rate, double phi_rate) {
   tr.delta_t = act_t_.angle();
   tr.delta_i = act_i_.angle();
   tr.beta = theta_ - phi_;
-  tr.psi = phi_ - tr.delta_i;
+  tr.psi = phi_ - g.joint_sign * tr.delta_i;
   tr.hitch_x = x_ - g.hitch_offset * std::cos(theta_);
   tr.hitch_y = y_ - g.hitch_offset * std::sin(theta_);
   tr.joint_x = tr.hitch_x - g.drawbar * std::cos(phi_);
@@ -277,7 +278,7 @@ void Plant::update_truth(const Env& e, double theta_rate, double phi_rate) {
   tr.roll_trailer = e.roll_i;
   tr.distance = distance_;
   tr.yaw_rate = theta_rate;
-  tr.trailer_yaw_rate = phi_rate - act_i_.rate();
+  tr.trailer_yaw_rate = phi_rate - g.joint_sign * act_i_.rate();
   // Equivalent coefficients of the paper's model (eq. 1, printed sign, l = 1.1 m).
   const double mv = (1.0 - e.slip) * v_wheel_;
   tr.mu_eq = 1.0 - e.slip;

@@ -311,6 +311,10 @@ Scenario build(const toml::table& root, const std::string& origin) {
   g.hitch_offset = veh.number("hitch_offset", g.hitch_offset, 0.0, 5.0);
   g.drawbar = veh.number("drawbar", g.drawbar, 0.0, 5.0);
   g.trailer_length = veh.positive("trailer_length", g.trailer_length, 10.0);
+  g.joint_sign = veh.number("joint_sign", g.joint_sign, -1.0, 1.0);
+  if (g.joint_sign != 1.0 && g.joint_sign != -1.0) {
+    veh.fail("joint_sign", "must be 1 (PAPER-NOTES 5: beta + delta_i = theta - psi) or -1");
+  }
   veh.finish();
   sc.plant.geometry = g;
 

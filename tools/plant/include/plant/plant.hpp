@@ -30,8 +30,11 @@ struct Geometry {
   double hitch_offset = 0.9;    ///< M, rear axle to RJ1, behind the axle [m]
   double drawbar = 0.2;         ///< d, RJ1 to RJ2 [m]
   double trailer_length = 1.3;  ///< L_i, RJ2 to the trailer axle [m] (paper)
-  static Geometry reading_a() { return Geometry{1.4, 0.9, 0.2, 1.3}; }
-  static Geometry reading_b() { return Geometry{1.4, 0.0, 1.1, 1.3}; }
+  /// Sign convention of the joint angle: psi = phi - joint_sign * delta_i. +1 is PAPER-NOTES 5
+  /// (beta + delta_i = theta - psi); -1 flips the joint sensor/actuator convention (a diagnostic).
+  double joint_sign = 1.0;
+  static Geometry reading_a() { return Geometry{1.4, 0.9, 0.2, 1.3, 1.0}; }
+  static Geometry reading_b() { return Geometry{1.4, 0.0, 1.1, 1.3, 1.0}; }
 };
 
 /// Hydraulic steering cylinder driven by a proportional valve command in [-1, 1].
