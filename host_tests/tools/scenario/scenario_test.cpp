@@ -46,13 +46,17 @@ TEST(ScenarioLoader, ShippedDefaultIsThePaperRun) {
 
 TEST(ScenarioLoader, EveryShippedScenarioLoads) {
   for (const char* f : {"paper_figure8", "paper_figure8_space_reference", "paper_figure8_hitch_b",
-                        "side_slope", "gps_outage", "straight_line", "ideal_plant"}) {
+                        "side_slope", "gps_outage", "straight_line", "ideal_plant", "paper_figure8_joint_flipped"}) {
     EXPECT_NO_THROW((void)load_file(std::string(TT_SCENARIO_DIR) + "/" + f + ".toml")) << f;
   }
   const Scenario b = load_file(std::string(TT_SCENARIO_DIR) + "/paper_figure8_hitch_b.toml");
   EXPECT_DOUBLE_EQ(b.plant.geometry.drawbar, 1.1);
   const Scenario r = load_file(std::string(TT_SCENARIO_DIR) + "/paper_figure8_space_reference.toml");
   EXPECT_EQ(r.controller.reference, "paper");
+  const Scenario f = load_file(std::string(TT_SCENARIO_DIR) + "/paper_figure8_joint_flipped.toml");
+  EXPECT_EQ(f.plant.geometry.joint_sign, -1.0);
+  EXPECT_NE(error_of(std::string(kMinimal) + "[vehicle]\njoint_sign = 0.5\n").find("[vehicle] joint_sign"),
+            std::string::npos);
 }
 
 TEST(ScenarioLoader, UnknownKeyIsNamedWithItsTableAndLine) {
