@@ -90,7 +90,7 @@ def fig_course(runs, figdir, tag):
         ax.set_ylabel("y north [m]")
         ax.set_title(LABEL.get(key, key), fontsize=10)
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=4)
+        ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.3), ncol=4)
     return png(fig, figdir, f"course{tag}.png")
 
 
