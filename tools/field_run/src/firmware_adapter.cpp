@@ -6,9 +6,14 @@
 #include <limits>
 #include <stdexcept>
 
+#include <deque>
+#include <string>
+
 #include "board/cycle_clock.hpp"
+#include "drivers/gnss/gnss_driver.hpp"
 #include "field_run/controller.hpp"
 #include "firmware/app.hpp"
+#include "firmware/driver_adapters.hpp"
 
 namespace tt::field_run {
 
@@ -53,13 +58,74 @@ fw::PathSpec to_path(const course::Course& c) {
   return p;
 }
 
+// The field's geodetic origin (the paper's group is at KU Leuven): ENU of the course = ENU of
+// the GNSS driver's local frame.
+constexpr double kOriginLat = 50.8633, kOriginLon = 4.6806, kOriginH = 60.0, kGeoidSep = 47.0;
+
+/// A receiver's serial line as the driver's UART HAL sees it: bytes queued by the simulated
+/// receiver, read non-blocking by GnssDriver::poll().
+class SimUart final : public drivers::hal::Uart {
+ public:
+  void push(const std::string& bytes) { q_.insert(q_.end(), bytes.begin(), bytes.end()); }
+  [[nodiscard]] std::size_t read(std::uint8_t* buf, std::size_t max) noexcept override {
+    std::size_t n = 0U;
+    while (n < max && !q_.empty()) {
+      buf[n++] = static_cast<std::uint8_t>(q_.front());
+      q_.pop_front();
+    }
+    return n;
+  }
+  [[nodiscard]] drivers::hal::UartErrors errors() const noexcept override { return {}; }
+
+ private:
+  std::deque<char> q_;
+};
+
+/// One NMEA GGA sentence (8 decimals of arc-minutes, about 0.02 mm) for a fix at epoch time t.
+std::string gga(double t, const drivers::gnss::Geodetic* g) {
+  const double tod = 43200.0 + t;  // the run starts at 12:00:00 UTC
+  const int hh = static_cast<int>(tod / 3600.0) % 24;
+  const int mm = static_cast<int>(std::fmod(tod, 3600.0) / 60.0);
+  const double ss = std::fmod(tod, 60.0);
+  std::string body;
+  if (g == nullptr) {
+    body = fmt::format("GPGGA,{:02d}{:02d}{:05.2f},,,,,0,00,,,M,,M,,", hh, mm, ss);
+  } else {
+    const double alat = std::fabs(g->lat_deg), alon = std::fabs(g->lon_deg);
+    const int dlat = static_cast<int>(alat), dlon = static_cast<int>(alon);
+    body = fmt::format("GPGGA,{:02d}{:02d}{:05.2f},{:02d}{:011.8f},{},{:03d}{:011.8f},{},4,14,0.7,{:.4f},M,{:.3f},M,1.0,0001",
+                       hh, mm, ss, dlat, (alat - dlat) * 60.0, g->lat_deg >= 0.0 ? 'N' : 'S', dlon,
+                       (alon - dlon) * 60.0, g->lon_deg >= 0.0 ? 'E' : 'W', g->height_m - kGeoidSep, kGeoidSep);
+  }
+  unsigned cs = 0U;
+  for (char c : body) {
+    cs ^= static_cast<unsigned char>(c);
+  }
+  return fmt::format("${}*{:02X}\r\n", body, cs);
+}
+
+drivers::gnss::GnssConfig gnss_config() {
+  drivers::gnss::GnssConfig c{};
+  c.origin_valid = true;
+  c.origin = drivers::gnss::Geodetic{kOriginLat, kOriginLon, kOriginH};
+  c.origin_from_first_fix = false;
+  return c;
+}
+
 // Simulated time in ns for the virtual clock (one App per process uses it at a time).
 std::uint64_t g_virtual_ns = 0U;
 std::uint32_t virtual_now() { return static_cast<std::uint32_t>(g_virtual_ns & 0xFFFFFFFFULL); }
 
 class FirmwareController final : public ControllerUnderTest {
  public:
-  explicit FirmwareController(ClockMode mode) : app_(std::make_unique<fw::App>()), mode_(mode) {}
+  explicit FirmwareController(ClockMode mode)
+      : app_(std::make_unique<fw::App>()),
+        mode_(mode),
+        gnss_cfg_(gnss_config()),
+        drv_t_(std::make_unique<drivers::gnss::GnssDriver>(uart_t_, gnss_cfg_)),
+        drv_i_(std::make_unique<drivers::gnss::GnssDriver>(uart_i_, gnss_cfg_)) {
+    (void)frame_.set_origin(gnss_cfg_.origin);
+  }
 
   void init(const scenario::Scenario& sc) override {
     if (mode_ == ClockMode::Real) {
@@ -95,21 +161,27 @@ class FirmwareController final : public ControllerUnderTest {
       g_virtual_ns = now_us * 1000U;
     }
     fw::SensorInputs in{};
+    // GNSS through the drivers: the simulated receivers write NMEA GGA to their serial lines,
+    // the firmware's GnssDriver reads them through the UART HAL, and the firmware's
+    // to_fw_gnss() builds the fix (t_us = time the sentence was read, as on the vehicle).
     if (s.gps_new) {
-      ++seq_;
-      last_fix_ = s.gps;
-      have_fix_ = true;
+      const plant::GpsFix& f = s.gps;
+      if (f.valid) {
+        const auto gt = frame_.from_enu(f.tractor_x, f.tractor_y, 0.0);
+        const auto gi = frame_.from_enu(f.trailer_x, f.trailer_y, 0.0);
+        uart_t_.push(gga(f.time, &gt));
+        uart_i_.push(gga(f.time, &gi));
+      } else {
+        uart_t_.push(gga(f.time, nullptr));
+        uart_i_.push(gga(f.time, nullptr));
+      }
     }
-    if (have_fix_) {
-      in.gnss.t_us = static_cast<std::uint64_t>(std::llround(last_fix_.time * 1e6));
-      in.gnss.seq = seq_;
-      in.gnss.quality = last_fix_.valid ? fw::FixQuality::kRtkFixed : fw::FixQuality::kNone;
-      in.gnss.tractor_valid = last_fix_.valid;
-      in.gnss.trailer_valid = last_fix_.valid;
-      in.gnss.x_t_m = static_cast<float>(last_fix_.tractor_x);
-      in.gnss.y_t_m = static_cast<float>(last_fix_.tractor_y);
-      in.gnss.x_i_m = static_cast<float>(last_fix_.trailer_x);
-      in.gnss.y_i_m = static_cast<float>(last_fix_.trailer_y);
+    drv_t_->poll(now_us);
+    drv_i_->poll(now_us);
+    const auto st = drv_t_->latest(now_us);
+    const auto si = drv_i_->latest(now_us);
+    if (st.valid && si.valid) {
+      in.gnss = fw::to_fw_gnss(st, si);
     }
     in.steer.t_us = now_us;
     in.steer.delta_t_valid = in.steer.delta_i_valid = in.steer.beta_valid = true;
@@ -228,6 +300,9 @@ class FirmwareController final : public ControllerUnderTest {
                                  static_cast<double>(fe.mean()) * tick_us, fe.max * tick_us, 10000.0,
                                  app_->scheduler().frame_slips()});
     r.counters["clock_hz"] = clock_.hz;
+    r.counters["gnss_driver_fixes_tractor"] = drv_t_->stats().fixes;
+    r.counters["gnss_driver_fixes_trailer"] = drv_i_->stats().fixes;
+    r.counters["gnss_driver_faults"] = static_cast<double>(drv_t_->stats().faults()) + drv_i_->stats().faults();
     r.counters["est_ctrl_cycles"] = static_cast<double>(cycles_);
     r.counters["frame_utilisation_max_pct"] = fe.max * tick_us / 100.0;
     r.counters["frame_utilisation_mean_pct"] = static_cast<double>(fe.mean()) * tick_us / 100.0;
@@ -268,9 +343,10 @@ class FirmwareController final : public ControllerUnderTest {
   std::unique_ptr<fw::App> app_;
   ClockMode mode_ = ClockMode::Real;
   perf::CycleClock clock_{};
-  std::uint32_t seq_ = 0U;
-  plant::GpsFix last_fix_{};
-  bool have_fix_ = false;
+  drivers::gnss::GnssConfig gnss_cfg_{};
+  drivers::gnss::LocalFrame frame_{};
+  SimUart uart_t_{}, uart_i_{};
+  std::unique_ptr<drivers::gnss::GnssDriver> drv_t_, drv_i_;
   bool engage_sent_ = false;
   std::uint64_t engage_us_ = 0U;
   std::uint32_t last_cmd_seq_ = 0U;
