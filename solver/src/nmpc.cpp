@@ -233,6 +233,9 @@ Status Nmpc<S>::condense() noexcept {
   // H = sum_k G_k' W_k G_k + blockdiag(R), G_k = d x_k / d u (k > j blocks). Column block j:
   // forward G_{k,j} (sparse A), backward Lambda_m = W_m G_{m,j} + A_m' Lambda_{m+1},
   // H_{i,j} = B_i' Lambda_{i+1} for i <= j. O(N^2) sparse 6x2 products.
+  for (int m = 1; m <= kN; ++m) {
+    stage_weights(m, w_[uz(m)]);
+  }
   for (int j = 0; j < kN; ++j) {
     gcol_[uz(j + 1)] = lin_[uz(j)].B;
     for (int k = j + 1; k < kN; ++k) {
@@ -250,13 +253,18 @@ Status Nmpc<S>::condense() noexcept {
         }
       }
       if (m > j) {
-        State<S> w;
-        stage_weights(m, w);
-        lam += w.asDiagonal() * gcol_[uz(m)];
+        lam += w_[uz(m)].asDiagonal() * gcol_[uz(m)];
       }
       const int i = m - 1;
       if (i <= j) {
-        const Eigen::Matrix<S, kNu, kNu> hij = lin_[uz(i)].B.transpose() * lam;
+        // B_i' Lambda with B's structural zeros: delta_i does not move the tractor (rows 0-2).
+        const InputJac<S>& B = lin_[uz(i)].B;
+        Eigen::Matrix<S, kNu, kNu> hij;
+        for (int c = 0; c < kNu; ++c) {
+          hij(0, c) = B.col(kDeltaT).dot(lam.col(c));
+          hij(1, c) = B(kXi, kDeltaI) * lam(kXi, c) + B(kYi, kDeltaI) * lam(kYi, c) +
+                      B(kPsi, kDeltaI) * lam(kPsi, c);
+        }
         H_.template block<kNu, kNu>(kNu * i, kNu * j) = hij;
         H_.template block<kNu, kNu>(kNu * j, kNu * i) = hij.transpose();
       }
@@ -390,11 +398,9 @@ Status Nmpc<S>::feedback(const State<S>& x0, const Params<S>& p, const StateRefs
     d += L.c;
     d.noalias() += L.P * dp_;
     const int m = k + 1;
-    State<S> w;
-    stage_weights(m, w);
     State<S> xm = s_bar_.col(m) + d;
     x_pred_.col(m) = xm;  // free response (delta u = 0); completed below
-    State<S> hm = w.cwiseProduct(xm - xref.col(m));
+    State<S> hm = w_[uz(m)].cwiseProduct(xm - xref.col(m));
     if (has_state_bounds_) {
       // w already includes wb; correct the bound part: wb (x - bound) instead of wb (x - xref).
       hm += wb_[uz(m)].cwiseProduct(xref.col(m) - bound_[uz(m)]);

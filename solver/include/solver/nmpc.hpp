@@ -183,6 +183,7 @@ class Nmpc {
   std::array<StageLin, static_cast<std::size_t>(kN)> lin_{};
   std::array<InputJac<S>, static_cast<std::size_t>(kN + 1)> gcol_{};  // condensing scratch: G_{k,j}, 6 x 2 each
   std::array<State<S>, static_cast<std::size_t>(kN + 1)> h_{};        // feedback scratch: weighted residuals per node
+  std::array<State<S>, static_cast<std::size_t>(kN + 1)> w_{};        // stage weights per node (Q or S + soft bounds)
   QpVec g_;                        // 30, condensed gradient
   S max_defect_{};                 // max |c_k| of the last linearisation
   bool have_traj_ = false;         // s_bar_/u_bar_ hold a trajectory
