@@ -349,6 +349,7 @@ Status Nmpc<S>::feedback(const State<S>& x0, const Params<S>& p, const StateRefs
   }
   timings_.fb.begin(clock_);
   Status st = Status::kOk;
+  bool counted = false;
   if (!all_finite(x0) || !all_finite(p) || !all_finite(xref) || !all_finite(uref)) {
     st = Status::kNaN;
   }
@@ -366,10 +367,14 @@ Status Nmpc<S>::feedback(const State<S>& x0, const Params<S>& p, const StateRefs
     } else {
       st = prepare_impl(false, nullptr);
     }
-    timings_.fb.begin(clock_);  // prepare_impl does not touch the fb probe; restart it anyway
+    // (the fb probe keeps running: a preparation done here is part of this feedback's time;
+    // a fault in it was counted by prepare_impl)
+    counted = st != Status::kOk;
   }
   if (st != Status::kOk) {
-    ++stats_.nan_faults;
+    if (!counted) {
+      ++stats_.nan_faults;
+    }
     safe_output(u_last_valid_, u0_out);
     stats_.status = Status::kNaN;
     timings_.fb.end(clock_);

@@ -27,7 +27,7 @@
 //   * yaws are unwrapped (the figure-8 turns through +-230 deg); xref must be on x0's branch.
 //     If x0's yaw jumps by a multiple of 2 pi (a wrapping estimator), the stored trajectory is
 //     moved onto x0's branch (the linearisation is 2 pi periodic in the yaws).
-//   * optional soft state bounds x_min/x_max (default none): an exact quadratic penalty on the
+//   * optional soft state bounds x_min/x_max (default none): a quadratic penalty on the
 //     violation, linearised at the prepared trajectory (Gauss-Newton on the hinge residual).
 //
 // Status (solver/status.hpp) of feedback():
@@ -35,8 +35,8 @@
 //   kMaxIter         QP iteration cap hit; u0 is feasible (within bounds) but not optimal
 //   kNaN             NaN/Inf in x0, p, xref or uref, or in the linearisation: u0 is the last
 //                    valid command clamped to the bounds (never NaN); the fault is counted
-//   kNotInitialised  init() was not called (u0 = 0)
-// The returned u0 always satisfies u_min <= u0 <= u_max.
+//   kNotInitialised  init() was not called (u0 = 0: no bounds are known yet)
+// After init(), the returned u0 always satisfies u_min <= u0 <= u_max.
 #pragma once
 
 #include <array>
@@ -84,7 +84,7 @@ struct NmpcTimings {
   perf::ElapsedCounter cond{"nmpc.cond"};    ///< condensing + factorisation (in prepare)
   perf::ElapsedCounter qp{"nmpc.qp"};        ///< gradient + QP (in feedback)
   perf::ElapsedCounter prep{"nmpc.prep"};    ///< whole prepare()
-  perf::ElapsedCounter fb{"nmpc.fb"};        ///< whole feedback()
+  perf::ElapsedCounter fb{"nmpc.fb"};        ///< whole feedback() (incl. a cold-start preparation)
   perf::ElapsedCounter total{"nmpc.total"};  ///< prepare + feedback of one sample
 };
 
