@@ -1,0 +1,41 @@
+// libFuzzer harness: the board configuration parser. Properties (abort = finding): bounded
+// error list, every recorded key NUL-terminated, and an accepted configuration passes every
+// validator the board relies on (calibration record incl. CRC, CAN node, string fields).
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+
+#include "drivers/config/board_config.hpp"
+#include "drivers/sensors/calibration.hpp"
+
+namespace cfg = tt::drivers::config;
+
+namespace {
+template <std::size_t N>
+bool terminated(const char (&s)[N]) {
+  return std::memchr(s, '\0', N) != nullptr;
+}
+cfg::BoardConfig g_out;
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const cfg::ConfigResult r = cfg::parse_board_config(reinterpret_cast<const char*>(data), size, g_out);
+  if (r.error_count > cfg::kMaxErrors) {
+    std::abort();
+  }
+  for (std::size_t i = 0U; i < r.error_count; ++i) {
+    if (!terminated(r.errors[i].key) || r.errors[i].message == nullptr) {
+      std::abort();
+    }
+  }
+  if (r.ok()) {
+    if (!tt::drivers::sensors::validate(g_out.calibration).ok() || !tt::drivers::can::validate(g_out.can, nullptr) ||
+        !terminated(g_out.can_interface) || !terminated(g_out.gnss_device) || !terminated(g_out.path_file) ||
+        !terminated(g_out.adc_pot_path) || !terminated(g_out.adc_drawbar_path) || g_out.origin.lat_deg > 90.0 ||
+        g_out.origin.lat_deg < -90.0) {
+      std::abort();
+    }
+  }
+  return 0;
+}
