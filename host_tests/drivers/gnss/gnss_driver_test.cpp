@@ -61,7 +61,7 @@ TEST(GnssDriver, PublishesOneFixPerEpochWithTimeAndAge) {
   EXPECT_EQ(s.sample_time_us, 1000000U);
   EXPECT_EQ(s.age_us, 50000U);
   EXPECT_TRUE(s.enu_valid);  // origin from the first fix
-  EXPECT_NEAR(static_cast<double>(s.enu.east_m), 0.0, 1e-6);  // FMA contraction on aarch64: not bit-exact 0
+  EXPECT_NEAR(static_cast<double>(s.enu.east_m), 0.0, 1e-6);  // float64 round trip, not bit-exact 0
   uart.load(kGga2);
   drv.poll(1100000U);
   s = drv.latest(1100000U);
@@ -185,6 +185,24 @@ TEST(GnssDriver, PollIsBoundedAndAllocationFree) {
     drv.poll(polls * 10000U);
   }
   EXPECT_EQ(drv.stats().nmea.decoded, 100U);
+  EXPECT_EQ(drv.stats().faults(), 0U);
+}
+
+TEST(GnssDriver, AFullRingOfSmallMessagesIsNotAnOverflow) {
+  ScriptUart uart;
+  uart.chunk = 100000U;
+  std::string many;
+  const std::string hdt = "$GPHDT,274.07,T*03\r\n";  // 20 bytes: 204 fill the ring
+  for (int i = 0; i < 400; ++i) {
+    many += hdt;
+  }
+  uart.load(kGga1 + many);
+  GnssDriver drv(uart, GnssConfig{});
+  for (int p = 0; p < 10; ++p) {
+    drv.poll(static_cast<std::uint64_t>(p));
+  }
+  EXPECT_EQ(drv.stats().nmea.decoded, 401U);
+  EXPECT_EQ(drv.stats().ring_overflow, 0U);
   EXPECT_EQ(drv.stats().faults(), 0U);
 }
 
