@@ -76,6 +76,19 @@ PathStatus Path::build(const PathSpec& spec) noexcept {
     }
     s += len;
   }
+  closed_ = false;
+  turn_ = 0.0F;
+  if (spec.closed) {
+    const Real dx = x - spec.x0_m;
+    const Real dy = y - spec.y0_m;
+    const Real dh = h - spec.heading0_rad;
+    const Real laps = std::floor(dh / kTwoPi + 0.5F);
+    if (dx * dx + dy * dy > 0.05F * 0.05F || std::fabs(dh - laps * kTwoPi) > 0.01F) {
+      return PathStatus::kNotClosed;
+    }
+    closed_ = true;
+    turn_ = dh;
+  }
   n_ = spec.count;
   return PathStatus::kOk;
 }
@@ -151,7 +164,17 @@ PathPoint Path::at(Real s) const noexcept {
   if (n_ == 0U) {
     return p;
   }
-  if (!(s > 0.0F)) {  // also NaN
+  if (!(s == s)) {  // NaN
+    s = 0.0F;
+  }
+  Real lap_turn = 0.0F;
+  if (closed_) {
+    const Real len = length();
+    const Real laps = std::floor(s / len);
+    s -= laps * len;
+    s = s < 0.0F ? 0.0F : (s > len ? len : s);
+    lap_turn = laps * turn_;
+  } else if (!(s > 0.0F)) {
     s = 0.0F;
   }
   std::size_t i = 0U;
@@ -182,6 +205,7 @@ PathPoint Path::at(Real s) const noexcept {
     p.x_m += extra * std::cos(h);
     p.y_m += extra * std::sin(h);
   }
+  p.heading_rad += lap_turn;
   p.segment = static_cast<std::uint16_t>(i);
   return p;
 }
@@ -193,31 +217,47 @@ PathMatch PathTracker::update(const Path& path, Real x, Real y) noexcept {
   if (!acquired_ || seg_ >= path.size()) {
     const PathMatch g = path.match_global(x, y);
     seg_ = g.segment;
+    lap_ = 0;
     acquired_ = true;
     return g;
   }
-  // At most a few advances per call (a 5 Hz step moves far less than one segment); bounded.
+  const std::size_t last = path.size() - 1U;
+  // At most a few moves per call (a 5 Hz step moves far less than one segment); bounded.
   constexpr int kMaxMoves = 4;
   PathMatch cur = path.match_segment(seg_, x, y);
   for (int it = 0; it < kMaxMoves; ++it) {
     const Real sl = cur.s_m - path.segment_start_s(seg_);
     const Real tol = 1.0e-4F;
-    if (sl >= path.segment_length(seg_) - tol && static_cast<std::size_t>(seg_) + 1U < path.size()) {
-      const PathMatch nxt = path.match_segment(static_cast<std::size_t>(seg_) + 1U, x, y);
+    const bool at_end = sl >= path.segment_length(seg_) - tol;
+    const bool at_start = sl <= tol;
+    if (at_end && (static_cast<std::size_t>(seg_) < last || path.closed())) {
+      const std::size_t nx = static_cast<std::size_t>(seg_) < last ? static_cast<std::size_t>(seg_) + 1U : 0U;
+      const PathMatch nxt = path.match_segment(nx, x, y);
       if (nxt.dist_m <= cur.dist_m + tol) {
-        seg_ = static_cast<std::uint16_t>(seg_ + 1U);
+        if (nx == 0U) {
+          ++lap_;
+        }
+        seg_ = static_cast<std::uint16_t>(nx);
         cur = nxt;
         continue;
       }
-    } else if (sl <= tol && seg_ > 0U) {
-      const PathMatch prv = path.match_segment(static_cast<std::size_t>(seg_) - 1U, x, y);
+    } else if (at_start && (seg_ > 0U || (path.closed() && lap_ > 0))) {
+      const std::size_t pv = seg_ > 0U ? static_cast<std::size_t>(seg_) - 1U : last;
+      const PathMatch prv = path.match_segment(pv, x, y);
       if (prv.dist_m + tol < cur.dist_m) {
-        seg_ = static_cast<std::uint16_t>(seg_ - 1U);
+        if (seg_ == 0U) {
+          --lap_;
+        }
+        seg_ = static_cast<std::uint16_t>(pv);
         cur = prv;
         continue;
       }
     }
     break;
+  }
+  if (lap_ != 0) {
+    cur.s_m += static_cast<Real>(lap_) * path.length();
+    cur.heading_rad += static_cast<Real>(lap_) * path.turn_per_lap();
   }
   return cur;
 }

@@ -50,7 +50,7 @@ void ReferenceGenerator::generate(const Path& path, const ReferenceInput& in, Re
   out.xte_trailer_m = mi.xte_m;
   out.seg_tractor = mt.segment;
   out.seg_trailer = mi.segment;
-  out.end_of_path = mt.s_m >= path.length() - cfg_.stop_before_end_m;
+  out.end_of_path = !path.closed() && mt.s_m >= path.length() - cfg_.stop_before_end_m;
 
   const Real v_abs = e.v_mps > 0.0F ? e.v_mps : 0.0F;
   const Real v_adv = v_abs > cfg_.min_speed_mps ? v_abs : cfg_.min_speed_mps;

@@ -134,3 +134,55 @@ TEST(PathTracker, FollowsTheFigure8ThroughTheCrossingWithoutJumps) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Path, ClosedFigure8RunsOnOverLaps) {
+  tt::fw::PathSpec spec = tt::fw::make_figure8(25.0F, 10.0F);
+  spec.closed = true;
+  Path p;
+  ASSERT_EQ(p.build(spec), tt::fw::PathStatus::kOk);
+  EXPECT_TRUE(p.closed());
+  EXPECT_NEAR(p.turn_per_lap(), 0.0F, 1e-4F);  // an 8 turns left and right equally
+  const Real L = p.length();
+  for (Real s : {1.0F, 30.0F, 100.0F}) {
+    const auto a = p.at(s);
+    const auto b = p.at(s + 2.0F * L);
+    EXPECT_NEAR(a.x_m, b.x_m, 2e-3F);
+    EXPECT_NEAR(a.y_m, b.y_m, 2e-3F);
+    EXPECT_EQ(a.segment, b.segment);
+  }
+  // Tracking over 2.5 laps: s keeps growing through the seam and the crossing.
+  PathTracker trk;
+  Real prev = -1.0F;
+  const int steps = static_cast<int>(2.5F * L / 0.2F);
+  for (int k = 0; k <= steps; ++k) {
+    const Real s = 0.2F * static_cast<Real>(k);
+    const auto pt = p.at(s);
+    const Real off = 0.3F * std::sin(0.1F * s);
+    const auto m = trk.update(p, pt.x_m - off * std::sin(pt.heading_rad), pt.y_m + off * std::cos(pt.heading_rad));
+    if (prev >= 0.0F) {
+      EXPECT_NEAR(m.s_m, s, 0.05F) << k;
+      EXPECT_NEAR(m.xte_m, off, 5e-3F) << k;
+    }
+    prev = m.s_m;
+  }
+  EXPECT_GT(prev, 2.4F * L);
+}
+
+TEST(Path, ClosedFlagNeedsAClosedGeometry) {
+  tt::fw::PathSpec spec = tt::fw::make_straight(10.0F);
+  spec.closed = true;
+  Path p;
+  EXPECT_EQ(p.build(spec), tt::fw::PathStatus::kNotClosed);
+  // A full circle closes (turning 2 pi per lap).
+  tt::fw::PathSpec c{};
+  c.count = 1U;
+  c.closed = true;
+  c.seg[0] = tt::fw::SegmentSpec{static_cast<Real>(2.0 * kPi * 5.0), 0.2F};
+  ASSERT_EQ(p.build(c), tt::fw::PathStatus::kOk);
+  EXPECT_NEAR(p.turn_per_lap(), static_cast<Real>(2.0 * kPi), 1e-4F);
+  EXPECT_NEAR(p.at(p.length() + 1.0F).heading_rad, p.at(1.0F).heading_rad + p.turn_per_lap(), 1e-4F);
+}
+
+}  // namespace

@@ -115,6 +115,7 @@ ClosedLoopResult run_closed_loop(const ClosedLoopOptions& opt) {
   ClosedLoopResult res;
   fw::AppConfig cfg = opt.config;
   cfg.path = fw::make_figure8(static_cast<float>(opt.c_m), static_cast<float>(opt.r_m));
+  cfg.path.closed = opt.closed_path;
   cfg.guidance.generator = opt.generator;
 
   perf::CycleClock clk{};

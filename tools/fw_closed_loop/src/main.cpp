@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   cli.add_option("--plant", plant, "eq1 (controller model, beta = 0) | chain (holonomic hitch chain)")
       ->check(CLI::IsMember({"eq1", "chain"}));
   cli.add_option("--joint-sign", opt.joint_sign, "chain plant: psi = phi - s * delta_i (+1: PAPER-NOTES 5)");
+  cli.add_flag("--closed", opt.closed_path, "closed figure 8: run laps until --duration");
   bool no_clock = false;
   cli.add_flag("--no-clock", no_clock, "no cycle clock (no timing, no slips: deterministic)");
   bool derived = false;

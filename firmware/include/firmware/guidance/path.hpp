@@ -31,6 +31,7 @@ struct PathSpec {
   Real heading0_rad = 0.0F;           ///< start heading [rad]
   std::uint32_t count = 0U;           ///< used entries of seg
   SegmentSpec seg[kMaxSegments]{};
+  bool closed = false;                ///< the path is a loop (end pose = start pose): laps
 };
 
 /// The paper's course reconstructed (PAPER-NOTES 17): two circles of radius r_m whose centres
@@ -62,7 +63,7 @@ struct PathPoint {
   std::uint16_t segment = 0U;
 };
 
-enum class PathStatus : std::uint8_t { kOk = 0, kEmpty, kTooManySegments, kBadSegment };
+enum class PathStatus : std::uint8_t { kOk = 0, kEmpty, kTooManySegments, kBadSegment, kNotClosed };
 
 class Path {
  public:
@@ -70,13 +71,17 @@ class Path {
   [[nodiscard]] std::size_t size() const noexcept { return n_; }
   [[nodiscard]] Real length() const noexcept { return n_ == 0U ? 0.0F : s0_[n_ - 1U] + len_[n_ - 1U]; }
   [[nodiscard]] bool valid() const noexcept { return n_ > 0U; }
+  /// Closed path: arc length runs on over laps (s in [k L, (k+1) L) is lap k), headings keep
+  /// accumulating the turning per lap (unwrapped).
+  [[nodiscard]] bool closed() const noexcept { return closed_; }
+  [[nodiscard]] Real turn_per_lap() const noexcept { return turn_; }
 
   /// Exact closest point of (x, y) on segment i.
   [[nodiscard]] PathMatch match_segment(std::size_t i, Real x, Real y) const noexcept;
   /// Closest point over all segments (acquisition).
   [[nodiscard]] PathMatch match_global(Real x, Real y) const noexcept;
-  /// Point at arc length s (clamped to [0, length]; beyond the end the last segment extends
-  /// straight along its end tangent so references stay defined).
+  /// Point at arc length s (open path: clamped at 0, and beyond the end the last segment
+  /// extends straight along its end tangent so references stay defined; closed path: wraps).
   [[nodiscard]] PathPoint at(Real s) const noexcept;
 
   [[nodiscard]] Real segment_start_s(std::size_t i) const noexcept { return s0_[i]; }
@@ -91,11 +96,13 @@ class Path {
   Real len_[kMaxSegments]{};
   Real k_[kMaxSegments]{};
   Real s0_[kMaxSegments]{};
+  bool closed_ = false;
+  Real turn_ = 0.0F;          // heading change over one lap
 };
 
-/// Segment tracking: match within [current - 1, current + 2], never further back than one
-/// segment, and only to a later segment once the current one is passed. Acquires globally on
-/// the first call or after reset().
+/// Segment tracking: only moves to the next segment once the projection reaches the end of the
+/// current one (back one when it falls before its start); on a closed path the last segment is
+/// followed by the first of the next lap. Acquires globally on the first call or after reset().
 class PathTracker {
  public:
   void reset() noexcept { acquired_ = false; }
@@ -106,6 +113,7 @@ class PathTracker {
  private:
   bool acquired_ = false;
   std::uint16_t seg_ = 0U;
+  std::int32_t lap_ = 0;
 };
 
 }  // namespace tt::fw

@@ -35,6 +35,7 @@ struct ClosedLoopOptions {
   std::uint32_t seed = 1U;
   double start_s_m = 3.0;               ///< tractor start on the path (trailer 2.4 m behind)
   double start_offset_m = 0.0;          ///< initial lateral offset (left +)
+  bool closed_path = false;             ///< laps on the closed figure 8 (no end-of-path stop)
   double hitch_m_m = 0.0;               ///< rear axle -> RJ1 (reading B of PAPER-NOTES 2)
   double hitch_d_m = 1.1;               ///< RJ1 -> RJ2 (drawbar)
   bool use_wall_clock = true;           ///< timing probes on the board clock (else a null clock)
