@@ -152,6 +152,7 @@ void App::tick(std::uint64_t now_us, const SensorInputs& in, ActuatorOutputs& ou
   tel_.slips_total = sched_.total_slips();
   tel_.missed_ticks = sched_.missed_ticks();
   tel_.slip_warnings = sched_.warning().raised;
+  tel_.last_slip_warning = sched_.warning();
   tel_.mode = sup_.mode();
   tel_.last_event = sup_.last_event();
   tel_.faults_active = sup_.active_faults();

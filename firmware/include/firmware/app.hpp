@@ -87,7 +87,8 @@ struct Telemetry {
   perf::Stats delay_us{};            ///< measurement sample -> first command using it [us]
   std::uint32_t slips_total = 0U;
   std::uint32_t missed_ticks = 0U;
-  std::uint32_t slip_warnings = 0U;
+  std::uint32_t slip_warnings = 0U;   ///< throttled warnings raised (at most 1 per slip_warn_interval_ticks)
+  SlipWarning last_slip_warning{};   ///< tick, task (-1 = whole frame) and suppressed count of the last one
   std::uint32_t overruns_in_window = 0U;
   SensorFaultCounters sensor_faults{};
   std::uint32_t solver_fallbacks = 0U;

@@ -75,7 +75,8 @@ struct TaskStats {
 /// Throttled warning (F Prime cycle-slip style): at most one per interval.
 struct SlipWarning {
   std::uint32_t raised = 0U;         ///< warnings raised
-  std::uint32_t suppressed = 0U;     ///< slips since the last raised warning
+  std::uint32_t suppressed = 0U;     ///< slips since the last raised warning (not yet reported)
+  std::uint32_t reported_suppressed = 0U;  ///< slips suppressed before the last raised warning
   std::uint64_t last_tick = 0U;
   std::int32_t last_task = -1;       ///< task index of the last warning, -1 = whole frame
   bool pending = false;              ///< a warning was raised and not yet consumed
@@ -221,6 +222,7 @@ class Scheduler {
       warn_.last_tick = tick_;
       warn_.last_task = task;
       warn_.pending = true;
+      warn_.reported_suppressed = warn_.suppressed;
       warn_.suppressed = 0U;
     } else {
       ++warn_.suppressed;

@@ -128,3 +128,30 @@ TEST(App, GnssPhaseShiftsTheFeedbackSlice) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(App, OverrunsAreCountedWarnedAndDegradeThenStop) {
+  Rig r;
+  ASSERT_EQ(r.init(), tt::fw::InitStatus::kOk);
+  r.run(300);
+  r.run(20, tt::fw::OperatorInputs{true, false, false, false});
+  ASSERT_EQ(g_app.mode(), Mode::kEngaged);
+  EXPECT_EQ(g_app.telemetry().slips_total, 0U);
+  r.est.burn_ticks = 5000U;  // NMHE feedback now takes 5 ms > est_fb's 3 ms budget
+  r.run(20);
+  EXPECT_EQ(g_app.mode(), Mode::kDegraded);
+  EXPECT_EQ(g_app.telemetry().slips_total, 1U);
+  EXPECT_EQ(g_app.telemetry().slip_warnings, 1U);
+  EXPECT_EQ(g_app.telemetry().last_slip_warning.last_task, 2);  // est_fb
+  EXPECT_EQ(g_app.task_stats(2).slips, 1U);
+  r.run(20 * 5);  // five slips within the 1 s window: stop
+  EXPECT_EQ(g_app.mode(), Mode::kSafeStop);
+  EXPECT_NE(g_app.supervisor().latched_faults() & tt::fw::kFaultOverrun, 0U);
+  // Throttled to one warning per second: slips at +0 (raised), +20..+80 ms x 20 ticks
+  // (4 suppressed), +100 (raised, reporting the 4).
+  EXPECT_EQ(g_app.telemetry().slip_warnings, 2U);
+  EXPECT_EQ(g_app.telemetry().last_slip_warning.reported_suppressed, 4U);
+}
+
+}  // namespace

@@ -107,6 +107,7 @@ TEST(Scheduler, CountsBudgetOverrunsAndFrameSlipsWithThrottledWarning) {
   EXPECT_EQ(total, 120U);
   EXPECT_EQ(s.warning().raised, 3U);  // ticks 0, 50, 100
   EXPECT_EQ(s.warning().suppressed, 19U);  // ticks 101..119
+  EXPECT_EQ(s.warning().reported_suppressed, 49U);  // ticks 51..99, reported with the tick-100 warning
   EXPECT_EQ(s.warning().last_task, 0);
   EXPECT_TRUE(s.take_warning());
   EXPECT_FALSE(s.take_warning());
