@@ -57,7 +57,9 @@ constexpr std::uint32_t worst_frame_budget(const TaskSpec<Ctx> (&t)[N]) noexcept
 template <typename Ctx, std::size_t N>
 constexpr bool dividers_valid(const TaskSpec<Ctx> (&t)[N]) noexcept {
   for (std::size_t i = 0U; i < N; ++i) {
-    if (t[i].divider == 0U || (kHyperPeriodTicks % t[i].divider) != 0U || t[i].run == nullptr) {
+    // (run == nullptr is checked at run time: comparing function addresses is not a constant
+    // expression under -fsanitize.)
+    if (t[i].divider == 0U || (kHyperPeriodTicks % t[i].divider) != 0U) {
       return false;
     }
   }
@@ -126,7 +128,7 @@ class Scheduler {
     frame_start_ticks_ = frame_start;
     for (std::size_t i = 0U; i < N; ++i) {
       const TaskSpec<Ctx>& t = table_[i];
-      if ((tick_ % t.divider) != (t.phase % t.divider)) {
+      if (t.run == nullptr || (tick_ % t.divider) != (t.phase % t.divider)) {
         continue;
       }
       TaskStats& s = stats_[i];
