@@ -36,6 +36,9 @@
 //   record     /20 ph 0   one flight-recorder record per 5 Hz cycle
 //   mhe_prep   /20 ph 10  NMHE preparation (sliced: half a cycle ahead of its feedback)
 //   nmpc_prep  /20 ph 15  CeNMPC preparation
+// AppConfig::gnss_phase_ticks places phase 0 that many ticks after init() (call init() at a GNSS
+// epoch, set it to ceil(receiver latency / 10 ms)); PathSpec::closed runs laps on a closed path.
+// Figures, transition table and recorder format: docs/fw.md.
 #pragma once
 
 #include <cstddef>
