@@ -93,8 +93,9 @@ def parse_disasm(elf, objdump, g):
         elif re.search(r"\[sp, #-(\d+)\]!", args):  # pre-indexed store with write-back
             g.frame[fn] += int(re.search(r"\[sp, #-(\d+)\]!", args).group(1))
         elif op in ("bl", "blx", "b.w", "b") and "<" in args:
-            target = re.search(r"<([^>+]+)>", args).group(1)
-            if target != fn:
+            mt = re.search(r"<([^>+]+)(?:\+0x[0-9a-f]+)?>", args)
+            target = mt.group(1) if mt else None
+            if target is not None and target != fn:  # a branch into another function (or its middle)
                 g.calls[fn].add(target)
         elif op == "blx":  # register-indirect call in library code
             g.calls[fn].add("__indirect_call")
