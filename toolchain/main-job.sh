@@ -1,28 +1,25 @@
 #!/usr/bin/env bash
-# The main job: builds every target and runs the closed-loop field run on the default
-# scenario (the paper's figure-8), writing the report folder (default: out/field-run).
+# The main job: builds the host release, runs the closed-loop field run of the whole firmware
+# against the independent plant on a scenario (default: the paper's figure-8), with the paper's
+# space-based reference and ours side by side, and writes the report (Markdown + self-contained
+# HTML with figures and the timing audit).
 # Usage: toolchain/main-job.sh [scenario.toml] [output-dir]
+#   defaults: scenarios/paper_figure8.toml  out/field-run
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scenario=${1:-scenarios/paper_figure8.toml}
 outdir=${2:-out/field-run}
 jobs=${TT_JOBS:-$(nproc)}
+# Debian's python3 carries matplotlib; a python3 earlier on the PATH (pyenv, venv) may not.
+py=/usr/bin/python3
+[ -x "$py" ] || py=python3
 
-for p in host-release cortex-m7 aarch64-linux; do
-  echo "=== build $p"
-  cmake --preset "$p" >/dev/null
-  cmake --build --preset "$p" -j "$jobs"
-done
+echo "=== build host-release (field_run)"
+cmake --preset host-release >/dev/null
+cmake --build --preset host-release -j "$jobs" --target field_run
 
-echo "=== Cortex-M7 images under qemu-system-arm"
-ctest --preset cortex-m7 --output-on-failure
-
-field_run=build/host-release/tools/field_run/field_run
-if [ -x "$field_run" ] && [ -f "$scenario" ]; then
-  echo "=== field run: $scenario -> $outdir"
-  "$field_run" --scenario "$scenario" --out "$outdir"
-  python3 tools/report/make_report.py "$outdir"
-  echo "report: $outdir/report.md and $outdir/report.html"
-else
-  echo "main-job: the closed-loop field run ($field_run, $scenario) is not built yet; targets built and checked above" >&2
-fi
+echo "=== field run: $scenario -> $outdir"
+build/host-release/tools/field_run/field_run run "$scenario" --compare -o "$outdir"
+echo "=== report"
+"$py" tools/report/make_report.py "$outdir"
+echo "main-job: report in $outdir/report.md and $outdir/report.html"
