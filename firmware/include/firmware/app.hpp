@@ -36,6 +36,9 @@
 //   record     /20 ph 0   one flight-recorder record per 5 Hz cycle
 //   mhe_prep   /20 ph 10  NMHE preparation (sliced: half a cycle ahead of its feedback)
 //   nmpc_prep  /20 ph 15  CeNMPC preparation
+// AppConfig::gnss_phase_ticks places phase 0 that many ticks after init() (call init() at a GNSS
+// epoch, set it to ceil(receiver latency / 10 ms)); PathSpec::closed runs laps on a closed path.
+// Figures, transition table and recorder format: docs/fw.md.
 #pragma once
 
 #include <cstddef>
@@ -87,7 +90,8 @@ struct Telemetry {
   perf::Stats delay_us{};            ///< measurement sample -> first command using it [us]
   std::uint32_t slips_total = 0U;
   std::uint32_t missed_ticks = 0U;
-  std::uint32_t slip_warnings = 0U;
+  std::uint32_t slip_warnings = 0U;   ///< throttled warnings raised (at most 1 per slip_warn_interval_ticks)
+  SlipWarning last_slip_warning{};   ///< tick, task (-1 = whole frame) and suppressed count of the last one
   std::uint32_t overruns_in_window = 0U;
   SensorFaultCounters sensor_faults{};
   std::uint32_t solver_fallbacks = 0U;

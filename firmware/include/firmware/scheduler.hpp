@@ -57,7 +57,9 @@ constexpr std::uint32_t worst_frame_budget(const TaskSpec<Ctx> (&t)[N]) noexcept
 template <typename Ctx, std::size_t N>
 constexpr bool dividers_valid(const TaskSpec<Ctx> (&t)[N]) noexcept {
   for (std::size_t i = 0U; i < N; ++i) {
-    if (t[i].divider == 0U || (kHyperPeriodTicks % t[i].divider) != 0U || t[i].run == nullptr) {
+    // (run == nullptr is checked at run time: comparing function addresses is not a constant
+    // expression under -fsanitize.)
+    if (t[i].divider == 0U || (kHyperPeriodTicks % t[i].divider) != 0U) {
       return false;
     }
   }
@@ -75,7 +77,8 @@ struct TaskStats {
 /// Throttled warning (F Prime cycle-slip style): at most one per interval.
 struct SlipWarning {
   std::uint32_t raised = 0U;         ///< warnings raised
-  std::uint32_t suppressed = 0U;     ///< slips since the last raised warning
+  std::uint32_t suppressed = 0U;     ///< slips since the last raised warning (not yet reported)
+  std::uint32_t reported_suppressed = 0U;  ///< slips suppressed before the last raised warning
   std::uint64_t last_tick = 0U;
   std::int32_t last_task = -1;       ///< task index of the last warning, -1 = whole frame
   bool pending = false;              ///< a warning was raised and not yet consumed
@@ -125,7 +128,7 @@ class Scheduler {
     frame_start_ticks_ = frame_start;
     for (std::size_t i = 0U; i < N; ++i) {
       const TaskSpec<Ctx>& t = table_[i];
-      if ((tick_ % t.divider) != (t.phase % t.divider)) {
+      if (t.run == nullptr || (tick_ % t.divider) != (t.phase % t.divider)) {
         continue;
       }
       TaskStats& s = stats_[i];
@@ -221,6 +224,7 @@ class Scheduler {
       warn_.last_tick = tick_;
       warn_.last_task = task;
       warn_.pending = true;
+      warn_.reported_suppressed = warn_.suppressed;
       warn_.suppressed = 0U;
     } else {
       ++warn_.suppressed;
