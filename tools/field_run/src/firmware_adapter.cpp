@@ -11,6 +11,8 @@
 
 #include "board/cycle_clock.hpp"
 #include "drivers/gnss/gnss_driver.hpp"
+#include "drivers/sensors/angle_sensors.hpp"
+#include "sim_adc.hpp"
 #include "field_run/controller.hpp"
 #include "firmware/app.hpp"
 #include "firmware/driver_adapters.hpp"
@@ -32,12 +34,6 @@ struct Acc {
     return TimingRow{g, name, n, n ? min : 0.0, n ? sum / static_cast<double>(n) : 0.0, max, budget, over};
   }
 };
-
-/// 12-bit ADC counts for an angle over +-range (what the recorder logs as raw counts).
-std::uint16_t counts(double angle, double range) {
-  const double c = std::round((std::clamp(angle / range, -1.0, 1.0) + 1.0) * 0.5 * 4095.0);
-  return static_cast<std::uint16_t>(c);
-}
 
 fw::PathSpec to_path(const course::Course& c) {
   fw::PathSpec p{};
@@ -112,6 +108,26 @@ drivers::gnss::GnssConfig gnss_config() {
   return c;
 }
 
+// Angle sensors on the simulated board (board/sim) and read by the firmware's sensor drivers.
+// The plant's readings (offset and 1 deg resolution applied) set the sensor models' angles;
+// the ADC quantises (12 bit, 5 V); calibrations match the models exactly (the gains are exact
+// in Q16.16): potentiometer 0.05 V/deg, joint sensor 0.04 V/deg, hitch sensor 0.02 V/deg.
+constexpr std::uint8_t kChSteer = 0U, kChJoint = 1U, kChHitch = 2U;
+
+drivers::sensors::PotCalibration pot_cal() {
+  drivers::sensors::PotCalibration c{};
+  c.offset_counts = 2048;
+  c.gain_deg_per_count = fx::Q16_16::from_double(5.0 / 4096.0 / 0.05);
+  return c;
+}
+drivers::sensors::InductiveCalibration inductive_cal(double volts_per_deg, int max_abs_deg) {
+  drivers::sensors::InductiveCalibration c{};
+  c.zero_counts = 2048;
+  c.gain_deg_per_count = fx::Q16_16::from_double(5.0 / 4096.0 / volts_per_deg);
+  c.max_abs_angle_deg = fx::Q16_16::from_int(max_abs_deg);
+  return c;
+}
+
 // Simulated time in ns for the virtual clock (one App per process uses it at a time).
 std::uint64_t g_virtual_ns = 0U;
 std::uint32_t virtual_now() { return static_cast<std::uint32_t>(g_virtual_ns & 0xFFFFFFFFULL); }
@@ -125,6 +141,10 @@ class FirmwareController final : public ControllerUnderTest {
         drv_t_(std::make_unique<drivers::gnss::GnssDriver>(uart_t_, gnss_cfg_)),
         drv_i_(std::make_unique<drivers::gnss::GnssDriver>(uart_i_, gnss_cfg_)) {
     (void)frame_.set_origin(gnss_cfg_.origin);
+    if (!pot_.configure(pot_cal()) || !joint_.configure(inductive_cal(0.04, 45)) ||
+        !hitch_.configure(inductive_cal(0.02, 85))) {
+      throw std::runtime_error("firmware adapter: a sensor calibration was rejected by the drivers");
+    }
   }
 
   void init(const scenario::Scenario& sc) override {
@@ -183,19 +203,24 @@ class FirmwareController final : public ControllerUnderTest {
     if (st.valid && si.valid) {
       in.gnss = fw::to_fw_gnss(st, si);
     }
-    in.steer.t_us = now_us;
-    in.steer.delta_t_valid = in.steer.delta_i_valid = in.steer.beta_valid = true;
-    in.steer.delta_t_rad = static_cast<float>(s.steer_tractor);
-    in.steer.delta_i_rad = static_cast<float>(s.steer_trailer);
-    in.steer.beta_rad = static_cast<float>(s.hitch);
+    // Angles through the simulated ADC and the firmware's sensor drivers. Stuck detection of
+    // the inductive sensors is not armed (motion_expected = false): the App does not publish
+    // when it expects the joint to move.
+    pot_model_.set_angle_deg(s.steer_tractor / plant::kDeg);
+    joint_model_.set_angle_deg(s.steer_trailer / plant::kDeg);
+    hitch_model_.set_angle_deg(s.hitch / plant::kDeg);
+    const auto a_t = pot_.sample(adc_, kChSteer);
+    const auto a_i = joint_.sample(adc_, kChJoint, false);
+    const auto a_b = hitch_.sample(adc_, kChHitch, false);
+    in.steer = fw::to_fw_steering(a_t, a_i, a_b, now_us);
     in.speed.t_us = now_us;
     in.speed.speed_valid = in.speed.pedal_valid = true;
     in.speed.v_mps = static_cast<float>(s.wheel_speed);
     in.speed.pedal_pos = static_cast<float>(s.pedal);
     in.can.last_rx_us = now_us;
-    in.raw.steer_pot_counts = counts(s.steer_tractor, 45.0 * plant::kDeg);
-    in.raw.joint_counts = counts(s.steer_trailer, 45.0 * plant::kDeg);
-    in.raw.hitch_counts = counts(s.hitch, 90.0 * plant::kDeg);
+    in.raw.steer_pot_counts = static_cast<std::uint16_t>(a_t.counts);
+    in.raw.joint_counts = static_cast<std::uint16_t>(a_i.counts);
+    in.raw.hitch_counts = static_cast<std::uint16_t>(a_b.counts);
     // The operator: engages as soon as the firmware reports ready (a rising edge), once.
     const fw::Telemetry& t0 = app_->telemetry();
     const bool want_engage = !engage_sent_ && t0.ready && app_->mode() == fw::Mode::kStandby;
@@ -302,6 +327,9 @@ class FirmwareController final : public ControllerUnderTest {
     r.counters["clock_hz"] = clock_.hz;
     r.counters["gnss_driver_fixes_tractor"] = drv_t_->stats().fixes;
     r.counters["gnss_driver_fixes_trailer"] = drv_i_->stats().fixes;
+    r.counters["angle_sensor_valid_samples"] = pot_.counters().valid;
+    r.counters["angle_sensor_faults"] = static_cast<double>(pot_.counters().out_of_range + joint_.counters().out_of_range +
+                                                            hitch_.counters().out_of_range + joint_.counters().stuck);
     r.counters["gnss_driver_faults"] = static_cast<double>(drv_t_->stats().faults()) + drv_i_->stats().faults();
     r.counters["est_ctrl_cycles"] = static_cast<double>(cycles_);
     r.counters["frame_utilisation_max_pct"] = fe.max * tick_us / 100.0;
@@ -346,6 +374,12 @@ class FirmwareController final : public ControllerUnderTest {
   drivers::gnss::GnssConfig gnss_cfg_{};
   drivers::gnss::LocalFrame frame_{};
   SimUart uart_t_{}, uart_i_{};
+  board::sim::SimAdc adc_{12U, 5.0, 1U};
+  board::sim::SimPotentiometer pot_model_{adc_, kChSteer, board::sim::SimPotParams{2.5, 0.05, 0.0, 0.0}};
+  board::sim::SimInductiveSensor joint_model_{adc_, kChJoint, board::sim::SimInductiveParams{2.5, 0.04, 0.5, 4.5}};
+  board::sim::SimInductiveSensor hitch_model_{adc_, kChHitch, board::sim::SimInductiveParams{2.5, 0.02, 0.5, 4.5}};
+  drivers::sensors::SteeringPotentiometer pot_{};
+  drivers::sensors::DrawbarAngleSensor joint_{}, hitch_{};
   std::unique_ptr<drivers::gnss::GnssDriver> drv_t_, drv_i_;
   bool engage_sent_ = false;
   std::uint64_t engage_us_ = 0U;
