@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"time", "paper"}));
   cli.add_option("--duration", opt.duration_s, "simulated seconds");
   cli.add_option("--gnss-latency", opt.gnss_latency_s, "GNSS latency [s]");
+  cli.add_option("--gnss-phase", opt.config.gnss_phase_ticks, "AppConfig::gnss_phase_ticks (0..19)");
   cli.add_option("--gnss-noise", opt.gnss_noise_m, "GNSS white noise sigma [m]");
   cli.add_option("--offset", opt.start_offset_m, "initial lateral offset [m]");
   cli.add_option("--seed", opt.seed, "noise seed");
@@ -29,6 +30,7 @@ int main(int argc, char** argv) {
   cli.add_option("--plant", plant, "eq1 (controller model, beta = 0) | chain (holonomic hitch chain)")
       ->check(CLI::IsMember({"eq1", "chain"}));
   cli.add_option("--joint-sign", opt.joint_sign, "chain plant: psi = phi - s * delta_i (+1: PAPER-NOTES 5)");
+  cli.add_flag("--closed", opt.closed_path, "closed figure 8: run laps until --duration");
   bool no_clock = false;
   cli.add_flag("--no-clock", no_clock, "no cycle clock (no timing, no slips: deterministic)");
   bool derived = false;
