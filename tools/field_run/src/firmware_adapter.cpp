@@ -45,8 +45,9 @@ fw::PathSpec to_path(const course::Course& c) {
   p.x0_m = static_cast<float>(segs.front().x0);
   p.y0_m = static_cast<float>(segs.front().y0);
   p.heading0_rad = static_cast<float>(segs.front().heading0);
-  // One lap: the firmware's path is open and it stops at its end (end-of-path). Unrolling a
-  // closed course into laps would give the firmware's tracker identical, overlapping segments.
+  // A closed course is the firmware's closed path (laps, tracker across the seam); an open one
+  // ends with the firmware's end-of-path stop.
+  p.closed = c.closed();
   for (const course::Segment& s : segs) {
     p.seg[p.count] = fw::SegmentSpec{static_cast<float>(s.length), static_cast<float>(s.curvature())};
     ++p.count;
