@@ -6,12 +6,12 @@
 #include <limits>
 #include <stdexcept>
 
-#include <deque>
 #include <string>
 
 #include "board/cycle_clock.hpp"
 #include "drivers/gnss/gnss_driver.hpp"
 #include "drivers/sensors/angle_sensors.hpp"
+#include "gnss_sim.hpp"
 #include "sim_adc.hpp"
 #include "field_run/controller.hpp"
 #include "firmware/app.hpp"
@@ -58,25 +58,6 @@ fw::PathSpec to_path(const course::Course& c) {
 // The field's geodetic origin (the paper's group is at KU Leuven): ENU of the course = ENU of
 // the GNSS driver's local frame.
 constexpr double kOriginLat = 50.8633, kOriginLon = 4.6806, kOriginH = 60.0, kGeoidSep = 47.0;
-
-/// A receiver's serial line as the driver's UART HAL sees it: bytes queued by the simulated
-/// receiver, read non-blocking by GnssDriver::poll().
-class SimUart final : public drivers::hal::Uart {
- public:
-  void push(const std::string& bytes) { q_.insert(q_.end(), bytes.begin(), bytes.end()); }
-  [[nodiscard]] std::size_t read(std::uint8_t* buf, std::size_t max) noexcept override {
-    std::size_t n = 0U;
-    while (n < max && !q_.empty()) {
-      buf[n++] = static_cast<std::uint8_t>(q_.front());
-      q_.pop_front();
-    }
-    return n;
-  }
-  [[nodiscard]] drivers::hal::UartErrors errors() const noexcept override { return {}; }
-
- private:
-  std::deque<char> q_;
-};
 
 /// One NMEA GGA sentence (8 decimals of arc-minutes, about 0.02 mm) for a fix at epoch time t.
 std::string gga(double t, const drivers::gnss::Geodetic* g) {
@@ -374,7 +355,7 @@ class FirmwareController final : public ControllerUnderTest {
   perf::CycleClock clock_{};
   drivers::gnss::GnssConfig gnss_cfg_{};
   drivers::gnss::LocalFrame frame_{};
-  SimUart uart_t_{}, uart_i_{};
+  board::sim::SimUart uart_t_{}, uart_i_{};  // the receivers' serial lines (UART HAL)
   board::sim::SimAdc adc_{12U, 5.0, 1U};
   board::sim::SimPotentiometer pot_model_{adc_, kChSteer, board::sim::SimPotParams{2.5, 0.05, 0.0, 0.0}};
   board::sim::SimInductiveSensor joint_model_{adc_, kChJoint, board::sim::SimInductiveParams{2.5, 0.04, 0.5, 4.5}};
