@@ -16,3 +16,10 @@ if(TT_IS_HOST)
     LIBS tt::solver PkgConfig::IPOPT
     LABELS oracle)
 endif()
+
+# The study behind the accuracy / horizon tables of docs/mhe.md (host only, not a test).
+if(TT_IS_HOST)
+  add_executable(mhe_study mhe_study.cpp)
+  target_link_libraries(mhe_study PRIVATE tt::solver)
+  tt_project_code(mhe_study)
+endif()
