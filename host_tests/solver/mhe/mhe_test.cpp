@@ -186,4 +186,39 @@ TEST(MheHeap, NoAllocationOnTheEstimatePath) {
   EXPECT_TRUE(mf->running());
 }
 
+
+std::uint32_t g_ticks = 0U;
+std::uint32_t fake_now() { return g_ticks += 10U; }  // deterministic clock: +10 per read
+
+TEST(MheTimings, EveryPhaseIsTimedOnTheSuppliedClock) {
+  Scenario sc;
+  sc.samples = 60;
+  sc.dropouts = 0;
+  sc.burst_at = 40;
+  sc.burst_len = 2;
+  const auto d = generate(sc);
+  const tt::perf::CycleClock clock{&fake_now, 1000000U};
+  auto m = std::make_unique<sv::Mhe<double>>();
+  m->init(sv::MheSettings<double>{}, clock);
+  std::uint32_t init_iters = 0U;
+  for (std::size_t k = 0; k < d.size(); ++k) {
+    ASSERT_EQ(m->prepare(), Status::kOk);
+    sv::Estimate<double> e;
+    ASSERT_EQ(m->feedback(d[k].y, d[k].mask, d[k].u_meas, e), Status::kOk);
+    if (e.valid() && init_iters == 0U) {
+      init_iters = static_cast<std::uint32_t>(m->stats().gn_iterations);
+    }
+  }
+  ASSERT_GE(init_iters, 2U);
+  const auto& t = m->timings();
+  EXPECT_EQ(t.feedback.stats().count, 60U);
+  EXPECT_EQ(t.prepare.stats().count, m->counters().prepares);
+  EXPECT_EQ(t.arrival.stats().count, m->counters().prepares);
+  EXPECT_EQ(m->counters().prepares, static_cast<std::uint32_t>(60 - 1 - tt::solver::mhe::kHorizon));
+  EXPECT_EQ(m->counters().refactorizations, 2U);  // the two samples of the burst
+  EXPECT_EQ(t.factor.stats().count, m->counters().prepares + 2U + init_iters);  // + refactor + init
+  EXPECT_GT(t.prepare.stats().min_or_zero(), t.arrival.stats().max);  // arrival is inside prepare
+  EXPECT_EQ(t.qp.stats().count, m->counters().estimates - 1U + init_iters);
+}
+
 }  // namespace

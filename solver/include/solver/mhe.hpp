@@ -221,6 +221,7 @@ class Mhe {
     }
     const int cap = max_iter < 0 ? 0 : (max_iter > kMaxRefine ? kMaxRefine : max_iter);
     for (int it = 0; it < cap; ++it) {
+      stats_.gn_iterations = it + 1;
       linearize();
       assemble_last(win_.mask[N]);
       if (!factor(ws_.H)) {
@@ -329,7 +330,6 @@ class Mhe {
     win_.P = weights_.winit.asDiagonal();
     running_ = true;
     const Status rs = refine(settings_.init_iterations, settings_.init_tolerance);
-    stats_.gn_iterations = settings_.init_iterations;
     if (rs == Status::kNaN || !it_.xs.allFinite()) {
       restart();
       return Status::kNaN;
