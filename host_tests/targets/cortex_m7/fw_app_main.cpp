@@ -50,7 +50,10 @@ extern "C" int tt_image_main() {
   tt::board::cycle_clock_init();
   const tt::perf::CycleClock clk = tt::board::cycle_clock();
   int failures = 0;
-  const tt::fw::AppConfig cfg = tt::fw::default_config();
+  tt::fw::AppConfig cfg = tt::fw::default_config();
+  // The compact plant below is eq. (1), which does not tie the trailer to the hitch
+  // (PAPER-NOTES 4): the estimator's articulation pseudo-measurement does not hold on it.
+  cfg.mhe.sigma_hitch = 0.0F;
   if (g_app.init(cfg, clk) != tt::fw::InitStatus::kOk) {
     sh::write_line("init FAIL");
     return 1;

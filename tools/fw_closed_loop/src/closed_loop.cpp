@@ -117,6 +117,12 @@ ClosedLoopResult run_closed_loop(const ClosedLoopOptions& opt) {
   cfg.path = fw::make_figure8(static_cast<float>(opt.c_m), static_cast<float>(opt.r_m));
   cfg.path.closed = opt.closed_path;
   cfg.guidance.generator = opt.generator;
+  if (opt.plant == PlantKind::kEq1) {
+    // Eq. (1) does not tie the trailer to the hitch (PAPER-NOTES 4): on this plant the
+    // articulation identity theta - psi = beta + delta_i does not hold, so the estimator's
+    // articulation pseudo-measurement (true of every physical chain) is switched off here.
+    cfg.mhe.sigma_hitch = 0.0F;
+  }
 
   perf::CycleClock clk{};
   if (opt.use_wall_clock) {
