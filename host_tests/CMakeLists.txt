@@ -19,7 +19,11 @@ function(tt_add_gtest name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} tt_test_support GTest::gmock GTest::gtest_main)
   tt_project_code(${name})
+  # gtest_discover_tests() flattens list values inside PROPERTIES ("unit;long" would become the
+  # label "unit" and a property "long"), so the labels are joined into one: "unit_long". ctest's
+  # -L / -LE take regular expressions, so `-L long` and `-LE long` still select by each part.
   set(_labels unit ${ARG_LABELS})
+  string(REPLACE ";" "_" _labels "${_labels}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS "${_labels}")
 endfunction()
 
