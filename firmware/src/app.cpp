@@ -258,6 +258,9 @@ void App::on_mode_change(Mode from, Mode to) noexcept {
   steer_i_.reset();
   speed_.reset();
   if (to == Mode::kEngaged || to == Mode::kDegraded) {
+    if (snap_.speed.pedal_valid) {
+      speed_.preset(fx::Q16_16::from_float(snap_.speed.pedal_pos));  // bumpless (docs/ctl.md)
+    }
     if (from == Mode::kStandby) {
       // Start from the newest published reference (bounded, finite by construction).
       ref_ = est_ctrl_.output().cmd;

@@ -1,5 +1,8 @@
 #include "firmware/est_ctrl.hpp"
 
+#include "solver/integrator.hpp"
+#include "solver/model.hpp"
+
 namespace tt::fw {
 
 void EstCtrlTask::configure(const EstCtrlConfig& c, const GuidanceConfig& g, const VehicleGeometry& v,
@@ -187,17 +190,22 @@ const EstCtrlOutput& EstCtrlTask::feedback(std::uint64_t now_us, const SensorSna
   out_.est = est;
   out_.est_fail_consecutive = 0U;
 
-  // 2. References.
+  // 2. Delay compensation: predict the estimate to the time the new references act.
+  EstimateMsg x0 = est;
+  predict_to_actuation(now_us, m, x0);
+
+  // 3. References.
   ReferenceInput ri{};
   ri.t_us = now_us;
-  ri.est = est;
+  ri.est = x0;
   ri.delta_t_meas_rad = m.u_meas[0];
   ri.delta_i_meas_rad = m.u_meas[1];
+  ri.engaged = engaged;
   refgen_.generate(*path_, ri, out_.ref);
 
-  // 3. Controller.
+  // 4. Controller.
   for (int i = 0; i < kNx; ++i) {
-    req_.x0[i] = est.x[i];
+    req_.x0[i] = x0.x[i];
   }
   req_.p[0] = est.v_mps;
   req_.p[1] = est.mu;
@@ -253,6 +261,43 @@ const EstCtrlOutput& EstCtrlTask::feedback(std::uint64_t now_us, const SensorSna
     c.source = RefSource::kNmpc;
   }
   return finish(engaged);
+}
+
+void EstCtrlTask::predict_to_actuation(std::uint64_t now_us, const EstimatorMeasurement& m, EstimateMsg& e) noexcept {
+  if (!(cfg_.predict_lead_s >= 0.0F)) {
+    return;
+  }
+  const Real age_s = now_us > e.t_us ? static_cast<Real>(now_us - e.t_us) * 1.0e-6F : 0.0F;
+  const Real span = age_s + cfg_.predict_lead_s;
+  if (!(span > 0.0F)) {
+    return;
+  }
+  if (span > cfg_.predict_max_s) {
+    ++predict_skipped_total_;
+    return;
+  }
+  const solver::Geometry g{static_cast<double>(geo_.L_t_m), static_cast<double>(geo_.L_i_m), static_cast<double>(geo_.l_m)};
+  const solver::Model<float> model(g, geo_.l_sign < 0.0F ? solver::ModelVariant::kDerived : solver::ModelVariant::kPaperEq1);
+  solver::State<float> x;
+  for (int i = 0; i < kNx; ++i) {
+    x(i) = e.x[i];
+  }
+  solver::Input<float> u;
+  u << clamp_real(m.u_meas[0], -geo_.delta_t_max_rad, geo_.delta_t_max_rad),
+      clamp_real(m.u_meas[1], -geo_.delta_i_max_rad, geo_.delta_i_max_rad);
+  solver::Params<float> p;
+  p << e.v_mps, e.mu, e.kappa, e.eta, e.beta_rad;
+  solver::State<float> xn;
+  solver::integrate(model, x, u, p, span, xn);
+  for (int i = 0; i < kNx; ++i) {
+    if (!is_finite(xn(i))) {
+      ++predict_skipped_total_;
+      return;
+    }
+  }
+  for (int i = 0; i < kNx; ++i) {
+    e.x[i] = xn(i);
+  }
 }
 
 const EstCtrlOutput& EstCtrlTask::finish(bool engaged) noexcept {

@@ -84,6 +84,12 @@ struct EstCtrlConfig {
   Real slip_min = 0.2F;                   ///< estimate sanity bounds on mu, kappa, eta
   Real slip_max = 1.05F;
   Real max_pos_jump_m = 5.0F;             ///< estimate vs GNSS disagreement bound [m]
+  /// Delay compensation (docs/ctl.md): the CeNMPC starts from the estimate predicted with the
+  /// controller model from the estimate's time to now + predict_lead_s, under the measured
+  /// steering angles (off by default: predict_lead_s < 0). The prediction span is bounded
+  /// by predict_max_s (a longer span is a stale estimate: no prediction, counted).
+  Real predict_lead_s = -1.0F;
+  Real predict_max_s = 0.6F;
 };
 
 /// Newest inputs as kept by the 100 Hz sense task (what the 5 Hz job snapshots).
@@ -134,6 +140,7 @@ class EstCtrlTask {
   [[nodiscard]] std::uint64_t cycles() const noexcept { return cycles_; }
   [[nodiscard]] std::uint32_t fallback_total() const noexcept { return fallback_total_; }
   [[nodiscard]] std::uint32_t non_finite_total() const noexcept { return non_finite_total_; }
+  [[nodiscard]] std::uint32_t predict_skipped_total() const noexcept { return predict_skipped_total_; }
 
   /// Build the estimator measurement from a snapshot (public for the tests).
   [[nodiscard]] static EstimatorMeasurement make_measurement(const SensorSnapshot& s, std::uint32_t last_seq,
@@ -143,6 +150,7 @@ class EstCtrlTask {
   [[nodiscard]] bool estimate_sane(const EstimateMsg& e, const EstimatorMeasurement& m) const noexcept;
   void publish_fallback(std::uint64_t now_us, std::uint64_t meas_t_us, Real speed_ref) noexcept;
   const EstCtrlOutput& finish(bool engaged) noexcept;
+  void predict_to_actuation(std::uint64_t now_us, const EstimatorMeasurement& m, EstimateMsg& e) noexcept;
 
   EstCtrlConfig cfg_{};
   VehicleGeometry geo_{};
@@ -158,6 +166,7 @@ class EstCtrlTask {
   std::uint32_t ok_streak_ = 0U;
   std::uint32_t fallback_total_ = 0U;
   std::uint32_t non_finite_total_ = 0U;
+  std::uint32_t predict_skipped_total_ = 0U;  ///< delay compensation skipped (stale or non-finite)
   std::uint64_t cycles_ = 0U;
   std::uint32_t pub_seq_ = 0U;
   std::uint32_t last_gnss_seq_ = 0U;

@@ -83,6 +83,13 @@ void ReferenceGenerator::generate(const Path& path, const ReferenceInput& in, Re
 
   // Time-consistent: advance along the path at the current speed over the whole horizon.
   const Real ds = v_adv * kTs;
+  if (cfg_.trim_tau_s > 0.0F && in.engaged) {
+    // Steering trim: first-order follow of the steady part of (measured - feed-forward).
+    const PathPoint p0 = path.at(mt.s_m + cfg_.lead_m);
+    const Real dev = in.delta_t_meas_rad - feedforward_delta_t(p0.curvature_1pm, e.kappa);
+    const Real a = kTs < cfg_.trim_tau_s ? kTs / cfg_.trim_tau_s : 1.0F;
+    trim_t_ = clampf(trim_t_ + a * (dev - trim_t_), -cfg_.trim_max_rad, cfg_.trim_max_rad);
+  }
   Real prev_ht = th;
   Real prev_hi = ps;
   for (int j = 0; j <= kN; ++j) {
@@ -100,7 +107,8 @@ void ReferenceGenerator::generate(const Path& path, const ReferenceInput& in, Re
     if (j < kN) {
       // Feed-forward from the curvature half a step ahead (the input acts over the interval).
       const PathPoint pm = path.at(mt.s_m + sj + 0.5F * ds);
-      out.uref[j][0] = feedforward_delta_t(pm.curvature_1pm, e.kappa);
+      out.uref[j][0] = clampf(feedforward_delta_t(pm.curvature_1pm, e.kappa) + trim_t_, -geo_.delta_t_max_rad,
+                              geo_.delta_t_max_rad);
       out.uref[j][1] = feedforward_delta_i(pm.curvature_1pm, e.kappa, e.eta, e.beta_rad);
     }
   }

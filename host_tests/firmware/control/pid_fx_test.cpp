@@ -259,4 +259,30 @@ TEST(SpeedCascade, ReachesSpeedOnASimplePlant) {
   EXPECT_EQ(sc.pedal_setpoint().raw, 0);
 }
 
+TEST(SpeedCascade, PresetAtEngageHoldsTheMeasuredPedal) {
+  // Same plant as above, cruising at v = 1 m/s with the pedal at 0.5 (driven by hand). Engaging
+  // with a reset cascade releases the pedal (set-point from 0); the preset keeps it (bumpless).
+  const auto run = [](bool preset) {
+    tt::fw::SpeedCascade sc;
+    sc.configure(params(PidGains{0.4, 0.2, 0.0, 0.0, 1.0, 1.0, 0.0, 0.0}),
+                 params(PidGains{4.0, 1.0, 0.02, -1.0, 1.0, 20.0, 0.0, 0.0}));
+    double pedal = 0.5;
+    double v = 1.0;
+    if (preset) {
+      sc.preset(Q16_16::from_double(pedal));
+      EXPECT_EQ(sc.pedal_setpoint().raw, Q16_16::from_double(pedal).raw);
+    }
+    double v_min = v;
+    for (int k = 0; k < 300; ++k) {  // 3 s
+      const Q16_16 u = sc.update(Q16_16::from_double(1.0), Q16_16::from_double(v), Q16_16::from_double(pedal));
+      pedal = std::fmin(1.0, std::fmax(0.0, pedal + 2.0 * u.to_double() * kDt));
+      v += (2.0 * pedal - v) * kDt;
+      v_min = std::fmin(v_min, v);
+    }
+    return v_min;
+  };
+  EXPECT_GT(run(true), 0.98);  // bumpless: the speed stays within 2 %
+  EXPECT_LT(run(false), 0.8);  // from a zero set-point: the dip this preset removes
+}
+
 }  // namespace

@@ -106,6 +106,29 @@ TEST(EstCtrl, NormalCyclePublishesFirstPlannedInput) {
   EXPECT_EQ(r.est.prepares, 1U);
 }
 
+TEST(EstCtrl, DelayCompensationPredictsTheEstimateToActuation) {
+  // Straight travel along x at 1 m/s: the fix is 30 ms old, lead 0.27 s -> x0 is 0.3 m ahead of
+  // the estimate (the controller model integrates v over the age plus the lead).
+  Rig r;
+  tt::fw::EstCtrlConfig c{};
+  c.predict_lead_s = 0.27F;
+  r.task.configure(c, tt::fw::GuidanceConfig{}, r.geo, &r.path);
+  r.task.bind(&r.est, &r.ctrl);
+  const auto& o = r.cycle();
+  EXPECT_EQ(o.nmpc_status, Status::kOk);
+  EXPECT_NEAR(r.ctrl.last_req.x0[0], r.snap.gnss.x_t_m + 0.3F, 1e-4F);
+  EXPECT_NEAR(r.ctrl.last_req.x0[1], 0.0F, 1e-5F);
+  EXPECT_FLOAT_EQ(o.est.x[0], r.snap.gnss.x_t_m);  // the published estimate stays the estimate's
+  EXPECT_EQ(r.task.predict_skipped_total(), 0U);
+  // A span beyond predict_max_s is a stale estimate: no prediction, counted.
+  c.predict_lead_s = 0.7F;
+  r.task.configure(c, tt::fw::GuidanceConfig{}, r.geo, &r.path);
+  r.task.bind(&r.est, &r.ctrl);
+  r.cycle();
+  EXPECT_FLOAT_EQ(r.ctrl.last_req.x0[0], r.snap.gnss.x_t_m);
+  EXPECT_EQ(r.task.predict_skipped_total(), 1U);
+}
+
 TEST(EstCtrl, ConvergedAfterConfiguredStreakOfFixes) {
   Rig r;
   for (std::uint32_t k = 1U; k < tt::fw::EstCtrlConfig{}.converge_cycles; ++k) {

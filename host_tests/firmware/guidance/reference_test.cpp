@@ -87,6 +87,41 @@ TEST(Reference, TimeConsistentAdvancesAtSpeedWithFeedForwardOnArcs) {
   EXPECT_NEAR(psi_rate, 0.1F, 1e-5F);  // = theta rate / v = curvature
 }
 
+TEST(Reference, SteeringTrimLearnsASteadyOffsetOnlyWhileEngaged) {
+  Path p;
+  tt::fw::PathSpec s{};
+  s.count = 1U;
+  s.seg[0] = tt::fw::SegmentSpec{200.0F, 0.0F};
+  ASSERT_EQ(p.build(s), tt::fw::PathStatus::kOk);
+  tt::fw::GuidanceConfig g{};
+  g.trim_tau_s = 2.0F;  // 10 cycles
+  ReferenceGenerator rg;
+  rg.configure(g, tt::fw::VehicleGeometry{});
+  ReferenceInput in{};
+  in.delta_t_meas_rad = 0.02F;  // steady steering against a side slip on a straight
+  ReferenceMsg out{};
+  in.est = on_straight(10.0F, 1.0F);
+  rg.generate(p, in, out);  // not engaged: nothing learnt
+  EXPECT_FLOAT_EQ(rg.trim_rad(), 0.0F);
+  EXPECT_FLOAT_EQ(out.uref[0][0], 0.0F);
+  in.engaged = true;
+  for (int k = 0; k < 100; ++k) {  // 20 s = 10 time constants
+    in.est = on_straight(10.0F + 0.2F * static_cast<Real>(k), 1.0F);
+    rg.generate(p, in, out);
+  }
+  EXPECT_NEAR(rg.trim_rad(), 0.02F, 1e-5F);
+  for (int j = 0; j < tt::fw::kN; ++j) {
+    EXPECT_NEAR(out.uref[j][0], 0.02F, 1e-5F);  // added to the (zero) feed-forward
+  }
+  in.delta_t_meas_rad = 0.5F;  // bounded
+  for (int k = 0; k < 100; ++k) {
+    rg.generate(p, in, out);
+  }
+  EXPECT_FLOAT_EQ(rg.trim_rad(), g.trim_max_rad);
+  rg.reset();
+  EXPECT_FLOAT_EQ(rg.trim_rad(), 0.0F);
+}
+
 TEST(Reference, UnwrapKeepsHeadingNearTheEstimate) {
   EXPECT_NEAR(tt::fw::unwrap_near(0.1F, 6.2F), 0.1F + 6.2831853F, 1e-5F);
   EXPECT_NEAR(tt::fw::unwrap_near(3.0F, -3.0F), 3.0F - 6.2831853F, 1e-5F);

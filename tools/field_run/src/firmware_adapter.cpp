@@ -116,6 +116,42 @@ drivers::gnss::GnssConfig gnss_config() {
 std::uint64_t g_virtual_ns = 0U;
 std::uint32_t virtual_now() { return static_cast<std::uint32_t>(g_virtual_ns & 0xFFFFFFFFULL); }
 
+// The "ctl" commissioning of the firmware for a field run (docs/ctl.md, each item measured there).
+// Values a commissioning engineer measures on the vehicle are taken from the scenario's actuator
+// description (the valve deadband and the steering step response), as a calibration would.
+void apply_ctl_tuning(const scenario::Scenario& sc, fw::AppConfig& cfg) {
+  // 1. Valve deadband compensation of both 100 Hz steering loops: add the commissioned deadband
+  //    to every command above 2 % (below it the loop is on target within the 1 deg sensor step).
+  constexpr double kDeadbandThreshold = 0.02;
+  cfg.loops.steer_t.deadband = sc.plant.tractor_actuator.deadband;
+  cfg.loops.steer_t.deadband_threshold = kDeadbandThreshold;
+  cfg.loops.steer_i.deadband = sc.plant.trailer_actuator.deadband;
+  cfg.loops.steer_i.deadband_threshold = kDeadbandThreshold;
+  // 2. Delay compensation: the CeNMPC's first input acts after the estimate's age plus the
+  //    steering's dead time and valve lag plus half a control period (first-order-plus-dead-
+  //    time reading of the tractor's steering step response).
+  constexpr double kHalfPeriod = 0.1;
+  cfg.est_ctrl.predict_lead_s = static_cast<float>(sc.plant.tractor_actuator.dead_time +
+                                                   sc.plant.tractor_actuator.valve_lag + kHalfPeriod);
+  // 3. Tractor position weights (stage and terminal) twice the paper's: measured optimum of
+  //    the seed sweep with the delay compensation (x4 is marginally stable, x8 unstable).
+  constexpr double kTractorPositionWeightScale = 2.0;
+  for (const std::size_t k : {std::size_t{0}, std::size_t{1}}) {
+    cfg.nmpc.q[k] *= kTractorPositionWeightScale;
+    cfg.nmpc.s[k] *= kTractorPositionWeightScale;
+  }
+  // 4. Trailer joint limited to +-0.1 rad: eq. (1) with beta held over the horizon predicts a
+  //    trailer authority of the joint that the hitch chain does not have (opposite sign, at
+  //    most d sin(delta_i) of lateral shift; docs/ctl.md section 2); with the full 25 deg the
+  //    CeNMPC drives the joint into its bound.
+  constexpr float kTrailerJointLimitRad = 0.1F;
+  cfg.vehicle.delta_i_max_rad = kTrailerJointLimitRad;
+  // 5. Steering trim (integral action through the tractor's input reference), 10 s: the
+  //    measured optimum of 3 / 10 / 30 s.
+  constexpr float kTrimTauS = 10.0F;
+  cfg.guidance.trim_tau_s = kTrimTauS;
+}
+
 class FirmwareController final : public ControllerUnderTest {
  public:
   explicit FirmwareController(ClockMode mode)
@@ -147,6 +183,9 @@ class FirmwareController final : public ControllerUnderTest {
     cfg.vehicle.L_i_m = static_cast<float>(sc.plant.geometry.trailer_length);
     // l stays 1.1 m as printed (PAPER-NOTES item 2); only the sign is a variant.
     cfg.vehicle.l_sign = sc.controller.trailer_sign == "derived" ? -1.0F : 1.0F;
+    if (sc.controller.tuning == "ctl") {
+      apply_ctl_tuning(sc, cfg);
+    }
     const fw::InitStatus st = app_->init(cfg, clock_);
     if (st != fw::InitStatus::kOk) {
       throw std::runtime_error(std::string("firmware App::init failed: ") + fw::to_string(st) +

@@ -333,6 +333,7 @@ Scenario build(const toml::table& root, const std::string& origin) {
   sc.controller.reference = ctl.text("reference", sc.controller.reference, {"time", "paper"});
   sc.controller.look_ahead = ctl.number("look_ahead", sc.controller.look_ahead, 0.0, 20.0);
   sc.controller.trailer_sign = ctl.text("trailer_sign", sc.controller.trailer_sign, {"printed", "derived"});
+  sc.controller.tuning = ctl.text("tuning", sc.controller.tuning, {"fw", "ctl"});
   ctl.finish();
 
   Section act = top.sub("actuator");

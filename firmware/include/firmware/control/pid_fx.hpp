@@ -102,6 +102,14 @@ class SpeedCascade {
     outer_.reset();
     inner_.reset();
   }
+  /// Bumpless transfer at engage: the outer loop's output (the pedal set-point) starts from
+  /// the measured pedal position, so the inner loop holds the pedal where the operator left it
+  /// instead of releasing it towards a zero set-point (docs/ctl.md).
+  void preset(fx::Q16_16 pedal) noexcept {
+    outer_.preset(pedal);
+    inner_.reset();
+    pedal_sp_ = outer_.output();
+  }
   /// speed_ref, speed [m/s]; pedal [0, 1]. Returns the valve command.
   fx::Q16_16 update(fx::Q16_16 speed_ref, fx::Q16_16 speed, fx::Q16_16 pedal) noexcept {
     pedal_sp_ = outer_.update(speed_ref, speed);

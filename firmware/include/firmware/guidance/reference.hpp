@@ -34,6 +34,12 @@ struct GuidanceConfig {
   Real cruise_speed_mps = 1.0F;       ///< speed set-point while engaged [m/s]
   Real degraded_speed_mps = 0.5F;     ///< speed set-point while degraded [m/s]
   Real stop_before_end_m = 0.5F;      ///< end-of-path detection margin [m]
+  /// Time-consistent: steering trim (integral action through the input reference, docs/ctl.md).
+  /// While engaged, trim follows (measured delta_t - feed-forward) with this time constant and is
+  /// added to the tractor's input reference, so a steady steering-sensor offset or side slip
+  /// costs no input penalty and leaves no steady cross-track offset. <= 0 = off (the default).
+  Real trim_tau_s = 0.0F;
+  Real trim_max_rad = 0.0873F;        ///< |trim| bound (5 deg)
 };
 
 /// Controller-model geometry needed for the feed-forward and the look-ahead points.
@@ -51,6 +57,7 @@ struct ReferenceInput {
   EstimateMsg est{};
   Real delta_t_meas_rad = 0.0F;
   Real delta_i_meas_rad = 0.0F;
+  bool engaged = false;  ///< the references are being followed (the steering trim learns only then)
 };
 
 class ReferenceGenerator {
@@ -61,6 +68,7 @@ class ReferenceGenerator {
     reset();
   }
   void reset() noexcept {
+    trim_t_ = 0.0F;
     trk_t_.reset();
     trk_i_.reset();
     trk_front_t_.reset();
@@ -72,6 +80,7 @@ class ReferenceGenerator {
 
   [[nodiscard]] const GuidanceConfig& config() const noexcept { return cfg_; }
 
+  [[nodiscard]] Real trim_rad() const noexcept { return trim_t_; }
   /// Curvature feed-forward of the controller model (public for the tests).
   [[nodiscard]] Real feedforward_delta_t(Real curvature, Real kappa_slip) const noexcept;
   [[nodiscard]] Real feedforward_delta_i(Real curvature, Real kappa_slip, Real eta_slip, Real beta) const noexcept;
@@ -79,6 +88,7 @@ class ReferenceGenerator {
  private:
   GuidanceConfig cfg_{};
   VehicleGeometry geo_{};
+  Real trim_t_ = 0.0F;         // learned steering trim [rad] (trim_tau_s)
   PathTracker trk_t_{};        // tractor antenna (metrics + time-consistent generator)
   PathTracker trk_i_{};        // trailer antenna
   PathTracker trk_front_t_{};  // tractor front axle (paper generator)

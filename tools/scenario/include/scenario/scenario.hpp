@@ -33,6 +33,10 @@ struct ControllerChoice {
   std::string reference = "time";  ///< "time" (time-consistent, ours) or "paper" (space-based)
   double look_ahead = 1.6;         ///< paper rule: metres ahead of the front-axle projection
   std::string trailer_sign = "printed";  ///< controller model of eq. (1): "printed" or "derived"
+  /// Firmware commissioning for the field run (docs/ctl.md): "fw" = the firmware's defaults,
+  /// "ctl" = valve deadband compensation, delay compensation, tractor position weights x2, the
+  /// trailer joint limited to +-0.1 rad and the steering trim.
+  std::string tuning = "fw";
 };
 
 struct Scenario {
