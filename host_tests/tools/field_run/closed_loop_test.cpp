@@ -7,6 +7,8 @@
 //   its bounds, no safe stop). It is disabled because the firmware of this build misses the
 //   goals (figures and the reason in docs/sim.md, "What the closed loop showed"); enable it by
 //   removing the DISABLED_ prefix when it passes (`--gtest_also_run_disabled_tests` runs it now).
+//   Measured with the ctl commissioning (docs/ctl.md): tractor 8.73 / 9.33 cm, trailer
+//   10.45 / 17.21 cm (straight / curved); the tractor's curve goal passes, the other three miss.
 #include <gtest/gtest.h>
 
 #include <string>
