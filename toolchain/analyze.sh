@@ -12,7 +12,8 @@ mode=${1:-all}
 status=0
 
 # Control-path translation units (headers are checked through them).
-mapfile -t units < <(git ls-files 'base/*.cpp' 'solver/*.cpp' 'drivers/*.cpp' 'firmware/*.cpp' 'board/linux/*.cpp' 'board/sim/*.cpp' | sort)
+# board/linux/tools/ holds host programs (monitor tools), not control-path code.
+mapfile -t units < <(git ls-files 'base/*.cpp' 'solver/*.cpp' 'drivers/*.cpp' 'firmware/*.cpp' 'board/linux/*.cpp' 'board/sim/*.cpp' | grep -v '^board/linux/tools/' | sort)
 
 if [ "$mode" != "--cppcheck-only" ]; then
   echo "analyze: clang-tidy $(clang-tidy --version | sed -n 's/.*version \([0-9.]*\).*/\1/p' | head -1) on ${#units[@]} files"

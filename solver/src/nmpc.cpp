@@ -225,7 +225,8 @@ Status Nmpc<S>::linearise() noexcept {
       }
     }
   }
-  return (check - check) == S(0) ? Status::kOk : Status::kNaN;
+  // x - x is 0 exactly when x is finite (NaN and +-Inf give NaN): one test for the whole sum.
+  return (check - check) == S(0) ? Status::kOk : Status::kNaN;  // NOLINT(misc-redundant-expression)
 }
 
 template <typename S>

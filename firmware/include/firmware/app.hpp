@@ -108,6 +108,9 @@ class App {
   App() noexcept;
   App(const App&) = delete;
   App& operator=(const App&) = delete;
+  App(App&&) = delete;
+  App& operator=(App&&) = delete;
+  ~App() = default;
 
   [[nodiscard]] InitStatus init(const AppConfig& cfg, const perf::CycleClock& clock) noexcept;
   [[nodiscard]] InitStatus init(const AppConfig& cfg, const perf::CycleClock& clock, IEstimator& est,
@@ -181,7 +184,6 @@ class App {
   std::uint32_t delay_pending_seq_ = 0U;
   std::uint32_t slip_window_[8]{};   ///< slips per 1/8 of the overrun window (ring)
   std::uint32_t slip_window_pos_ = 0U;
-  std::uint32_t slips_seen_ = 0U;
   MheAdapter mhe_{};                 ///< built-in NMHE (init(cfg, clock))
   NmpcAdapter nmpc_{};               ///< built-in CeNMPC
 };

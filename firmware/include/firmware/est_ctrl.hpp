@@ -36,6 +36,8 @@ class IEstimator {
   IEstimator() = default;
   IEstimator(const IEstimator&) = delete;
   IEstimator& operator=(const IEstimator&) = delete;
+  IEstimator(IEstimator&&) = delete;
+  IEstimator& operator=(IEstimator&&) = delete;
   /// Preparation for the next feedback (may run a frame ahead).
   [[nodiscard]] virtual solver::Status prepare() noexcept = 0;
   /// Incorporate a measurement; fill the estimate (only on kOk is `out` required to be valid).
@@ -68,6 +70,8 @@ class IController {
   IController() = default;
   IController(const IController&) = delete;
   IController& operator=(const IController&) = delete;
+  IController(IController&&) = delete;
+  IController& operator=(IController&&) = delete;
   [[nodiscard]] virtual solver::Status prepare() noexcept = 0;
   [[nodiscard]] virtual solver::Status feedback(const ControlRequest& req, ControlPlan& plan) noexcept = 0;
   virtual void reset() noexcept = 0;

@@ -90,10 +90,10 @@ struct Record {
 };
 
 namespace detail {
-#define TT_RECORD_SIZE(type, name, unit) +sizeof(type)
+#define TT_RECORD_SIZE(type, name, unit) +sizeof(type)  // NOLINT(bugprone-macro-parentheses) MISRA-DEV DEV-16.0.4-01
 inline constexpr std::size_t kPackedRecordSize = 0U TT_RECORD_FIELDS(TT_RECORD_SIZE);
 #undef TT_RECORD_SIZE
-#define TT_RECORD_COUNT(type, name, unit) +1U
+#define TT_RECORD_COUNT(type, name, unit) +1U  // NOLINT(bugprone-macro-parentheses) MISRA-DEV DEV-16.0.4-01
 inline constexpr std::size_t kRecordFieldCount = 0U TT_RECORD_FIELDS(TT_RECORD_COUNT);
 #undef TT_RECORD_COUNT
 

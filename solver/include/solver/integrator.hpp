@@ -49,7 +49,10 @@ inline void yaw_quadrature(S y0, S w, S dt, YawQuad<S, kSteps>& q) noexcept {
   constexpr int kPts = 2 * kSteps + 1;
   const S half = dt / static_cast<S>(2 * kSteps);  // tau spacing h/2
   const S wgt = dt / static_cast<S>(6 * kSteps);   // h/6
-  S Ic = S(0), Is = S(0), Jc = S(0), Js = S(0);
+  S Ic = S(0);
+  S Is = S(0);
+  S Jc = S(0);
+  S Js = S(0);
   for (int m = 0; m < kPts; ++m) {
     const S cw = (m == 0 || m == kPts - 1) ? S(1) : ((m % 2) == 1 ? S(4) : S(2));
     const S tau = static_cast<S>(m) * half;

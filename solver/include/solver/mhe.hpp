@@ -343,7 +343,7 @@ class Mhe {
   void drop_oldest_sample() noexcept {
     for (int k = 0; k < N; ++k) {
       win_.y.col(k) = win_.y.col(k + 1);
-      win_.mask[static_cast<std::size_t>(k)] = win_.mask[static_cast<std::size_t>(k + 1)];
+      win_.mask[static_cast<std::size_t>(k)] = win_.mask[static_cast<std::size_t>(k) + 1U];
     }
     for (int k = 0; k + 1 < N; ++k) {
       win_.um.col(k) = win_.um.col(k + 1);
@@ -540,7 +540,7 @@ class Mhe {
     win_.um.col(N - 1) = win_.um_next;
     for (int k = 0; k < N; ++k) {
       win_.y.col(k) = win_.y.col(k + 1);
-      win_.mask[static_cast<std::size_t>(k)] = win_.mask[static_cast<std::size_t>(k + 1)];
+      win_.mask[static_cast<std::size_t>(k)] = win_.mask[static_cast<std::size_t>(k) + 1U];
     }
     win_.y.col(N).setZero();
     win_.mask[N] = MeasurementValid{};

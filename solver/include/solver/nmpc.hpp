@@ -112,7 +112,7 @@ class Nmpc {
   /// Configure, reset the trajectory (the first feedback initialises it from x0).
   /// kInfeasible: u_min > u_max or x_min > x_max; kNaN: non-finite or negative weights,
   /// r not positive; kMaxIter is never returned.
-  [[nodiscard]] Status init(const NmpcSettings& settings, const perf::CycleClock& clock = {}) noexcept;
+  [[nodiscard]] Status init(const NmpcSettings& st, const perf::CycleClock& clock = {}) noexcept;
 
   /// Preparation phase with the parameters of the last feedback (or the nominal ones).
   [[nodiscard]] Status prepare() noexcept;

@@ -119,7 +119,7 @@ class TailBoxQp {
     int best_pattern = -1;
     for (int pat = 0; pat < kPatterns; ++pat) {
       // Decode the pattern: digit 0 free, 1 at lower, 2 at upper.
-      int code[kNbU];
+      int code[kNbU] = {};
       int rest = pat;
       for (int b = 0; b < NB; ++b) {
         code[b] = rest % 3;
