@@ -7,6 +7,10 @@ cd "$(dirname "$0")/.."
 root=$(pwd)
 build=build/host-debug
 [ -f "$build/compile_commands.json" ] || cmake --preset host-debug >/dev/null
+# clang does not know GCC's stack-usage flags: analyse with a copy of the database without them.
+db=build/analyze
+mkdir -p "$db"
+sed -e 's/ -fcallgraph-info=su//g' -e 's/ -fstack-usage//g' "$build/compile_commands.json" > "$db/compile_commands.json"
 
 mode=${1:-all}
 status=0
@@ -19,7 +23,7 @@ if [ "$mode" != "--cppcheck-only" ]; then
   echo "analyze: clang-tidy $(clang-tidy --version | sed -n 's/.*version \([0-9.]*\).*/\1/p' | head -1) on ${#units[@]} files"
   out=$(mktemp)
   # Generated build files must exist for the compile database's include paths.
-  if ! printf '%s\n' "${units[@]}" | xargs -P 2 -n 4 clang-tidy -p "$build" --quiet > "$out" 2>/dev/null; then
+  if ! printf '%s\n' "${units[@]}" | xargs -P 2 -n 4 clang-tidy -p "$db" --quiet > "$out" 2>/dev/null; then
     status=1
   fi
   n=$(grep -cE ': (warning|error):' "$out" || true)

@@ -11,6 +11,6 @@ template class TrailerEkf<float>;
 template class TrailerEkf<double>;
 
 // RAM budget of one float estimator (static object in the firmware).
-static_assert(sizeof(Mhe<float, mhe::kHorizon>) <= std::size_t{48U * 1024U}, "MHE RAM budget");
+static_assert(sizeof(Mhe<float, mhe::kHorizon>) <= std::size_t{48U} * 1024U, "MHE RAM budget");
 
 }  // namespace tt::solver
