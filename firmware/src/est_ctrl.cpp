@@ -24,6 +24,7 @@ void EstCtrlTask::reset() noexcept {
   have_gnss_seq_ = false;
   last_u_[0] = 0.0F;
   last_u_[1] = 0.0F;
+  bias_t_ = 0.0F;
   mhe_prep_ = solver::Status::kNotInitialised;
   nmpc_prep_ = solver::Status::kNotInitialised;
   if (est_ != nullptr) {
@@ -134,7 +135,11 @@ const EstCtrlOutput& EstCtrlTask::feedback(std::uint64_t now_us, const SensorSna
   out_.non_finite = false;
   out_.mhe_prep_status = mhe_prep_;
   out_.nmpc_prep_status = nmpc_prep_;
-  const EstimatorMeasurement m = make_measurement(snap, last_gnss_seq_, have_gnss_seq_);
+  // The estimator gets the measured angles; the rest of the task works with the corrected
+  // tractor angle (measured + steering bias; the bias is 0 when off).
+  const EstimatorMeasurement me = make_measurement(snap, last_gnss_seq_, have_gnss_seq_);
+  EstimatorMeasurement m = me;
+  m.u_meas[0] = me.u_meas[0] + bias_t_;
   last_gnss_seq_ = snap.gnss.seq;
   have_gnss_seq_ = true;
   out_.meas_valid_mask = m.valid_mask;
@@ -157,7 +162,7 @@ const EstCtrlOutput& EstCtrlTask::feedback(std::uint64_t now_us, const SensorSna
   // The solvers prepare late themselves when a preparation slice was missed; the prepare
   // status is recorded, the feedback status decides.
   EstimateMsg est = out_.est;
-  solver::Status ms = est_->feedback(m, est);
+  solver::Status ms = est_->feedback(me, est);
   mhe_prep_ = solver::Status::kNotInitialised;  // one preparation per feedback
   if (ms == solver::Status::kOk && !est.valid) {
     ms = solver::Status::kNotInitialised;  // first window still filling: no estimate yet
@@ -181,6 +186,8 @@ const EstCtrlOutput& EstCtrlTask::feedback(std::uint64_t now_us, const SensorSna
     return finish(engaged);
   }
   est_fail_consecutive_ = 0U;
+  update_bias(est);
+  m.u_meas[0] = me.u_meas[0] + bias_t_;  // with this cycle's bias estimate
   if ((m.valid_mask & kYTractorPos) != 0U) {
     ++ok_streak_;
   }
@@ -263,6 +270,17 @@ const EstCtrlOutput& EstCtrlTask::feedback(std::uint64_t now_us, const SensorSna
   return finish(engaged);
 }
 
+void EstCtrlTask::update_bias(const EstimateMsg& e) noexcept {
+  if (!cfg_.steer_bias_from_estimator || !e.valid) {
+    return;
+  }
+  if (is_finite(e.steer_bias_rad)) {
+    bias_t_ = clamp_real(e.steer_bias_rad, -cfg_.steer_bias_max_rad, cfg_.steer_bias_max_rad);
+  } else {
+    ++bias_rejected_total_;  // keep the last bias (estimate_sane does not look at b_t)
+  }
+}
+
 void EstCtrlTask::predict_to_actuation(std::uint64_t now_us, const EstimatorMeasurement& m, EstimateMsg& e) noexcept {
   if (!(cfg_.predict_lead_s >= 0.0F)) {
     return;
@@ -308,9 +326,11 @@ const EstCtrlOutput& EstCtrlTask::finish(bool engaged) noexcept {
   c.speed_ref_mps = is_finite(c.speed_ref_mps) ? c.speed_ref_mps : 0.0F;
   c.seq = ++pub_seq_;
   if (engaged) {
-    last_u_[0] = c.delta_t_ref_rad;
+    last_u_[0] = c.delta_t_ref_rad;  // corrected angles, as the CeNMPC plans them
     last_u_[1] = c.delta_i_ref_rad;
   }
+  // The published reference is in the measured angle the 100 Hz loop tracks (bounded again).
+  c.delta_t_ref_rad = clamp_real(c.delta_t_ref_rad - bias_t_, -geo_.delta_t_max_rad, geo_.delta_t_max_rad);
   out_.fail_consecutive = fail_consecutive_;
   out_.est_fail_consecutive = est_fail_consecutive_;
   return out_;

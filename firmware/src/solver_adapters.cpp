@@ -34,6 +34,7 @@ solver::Status MheAdapter::feedback(const EstimatorMeasurement& m, EstimateMsg& 
   out.kappa = e.p(solver::kKappa);
   out.eta = e.p(solver::kEta);
   out.beta_rad = e.p(solver::kBeta);
+  out.steer_bias_rad = e.steer_bias;
   out.valid = e.valid();
   out.converged = e.quality == solver::EstimateQuality::kNominal;
   out.status = st;

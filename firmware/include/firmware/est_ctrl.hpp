@@ -94,6 +94,16 @@ struct EstCtrlConfig {
   /// by predict_max_s (a longer span is a stale estimate: no prediction, counted).
   Real predict_lead_s = -1.0F;
   Real predict_max_s = 0.6F;
+  /// Offset-free steering (docs/ctl.md section 7; off by default). With steer_bias_from_estimator
+  /// the task takes the NMHE's estimated additive steering bias b_t (EstimateMsg::steer_bias_rad,
+  /// the NMHE runs with MheSettings::estimate_steer_bias; bounded to +-steer_bias_max_rad) and
+  /// works internally with the corrected tractor angle delta_t = measured + b_t: the reference
+  /// generator, the delay compensation and the CeNMPC see it (so the CeNMPC's prediction model is
+  /// unbiased for a zero offset or a sliding angle, which gives the loop integral action through
+  /// the model), and the published reference is converted back to the measured angle the 100 Hz
+  /// loop tracks (reference - b_t, bounded again). The NMHE itself gets the raw measured angle.
+  bool steer_bias_from_estimator = false;
+  Real steer_bias_max_rad = 0.05F;
 };
 
 /// Newest inputs as kept by the 100 Hz sense task (what the 5 Hz job snapshots).
@@ -145,6 +155,9 @@ class EstCtrlTask {
   [[nodiscard]] std::uint32_t fallback_total() const noexcept { return fallback_total_; }
   [[nodiscard]] std::uint32_t non_finite_total() const noexcept { return non_finite_total_; }
   [[nodiscard]] std::uint32_t predict_skipped_total() const noexcept { return predict_skipped_total_; }
+  /// Steering bias in use [rad] (corrected = measured + bias; 0 when off).
+  [[nodiscard]] Real steer_bias() const noexcept { return bias_t_; }
+  [[nodiscard]] std::uint32_t steer_bias_rejected_total() const noexcept { return bias_rejected_total_; }
 
   /// Build the estimator measurement from a snapshot (public for the tests).
   [[nodiscard]] static EstimatorMeasurement make_measurement(const SensorSnapshot& s, std::uint32_t last_seq,
@@ -155,6 +168,7 @@ class EstCtrlTask {
   void publish_fallback(std::uint64_t now_us, std::uint64_t meas_t_us, Real speed_ref) noexcept;
   const EstCtrlOutput& finish(bool engaged) noexcept;
   void predict_to_actuation(std::uint64_t now_us, const EstimatorMeasurement& m, EstimateMsg& e) noexcept;
+  void update_bias(const EstimateMsg& e) noexcept;
 
   EstCtrlConfig cfg_{};
   VehicleGeometry geo_{};
@@ -179,6 +193,8 @@ class EstCtrlTask {
   std::uint32_t fail_consecutive_ = 0U;
   Real last_u_[kNu]{};
   Real neutral_[kNu]{};
+  Real bias_t_ = 0.0F;  ///< tractor steering bias in use [rad] (0 when off)
+  std::uint32_t bias_rejected_total_ = 0U;  ///< non-finite bias estimates (last bias kept)
   EstCtrlOutput out_{};
   solver::Status mhe_prep_ = solver::Status::kNotInitialised;
   solver::Status nmpc_prep_ = solver::Status::kNotInitialised;

@@ -141,6 +141,9 @@ struct EstimateMsg {
   Real kappa = 1.0F;                ///< tractor side-slip coefficient [-]
   Real eta = 1.0F;                  ///< trailer side-slip coefficient [-]
   Real beta_rad = 0.0F;             ///< hitch angle [rad]
+  /// Estimated additive bias of the tractor's steering angle [rad] (true = measured + bias;
+  /// 0 unless the NMHE estimates it, MheSettings::estimate_steer_bias).
+  Real steer_bias_rad = 0.0F;
   bool valid = true;                ///< false while the estimator fills its first window
   bool converged = false;           ///< estimator reports a settled estimate
   solver::Status status = solver::Status::kNotInitialised;

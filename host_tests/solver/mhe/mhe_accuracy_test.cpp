@@ -56,12 +56,12 @@ void course_accuracy(const char* tag) {
     mpos.add(m, d, 0, from);
     epos.add(e, d, 0, from);
     for (int j = 0; j < 3; ++j) {
-      mslip[j].add(m, d, 8 + j, from);
-      eslip[j].add(e, d, 8 + j, from);
+      mslip[j].add(m, d, tt::solver::mhe::kSSlip0 + j, from);
+      eslip[j].add(e, d, tt::solver::mhe::kSSlip0 + j, from);
     }
     for (std::size_t k = static_cast<std::size_t>(m.first_valid); k < d.size(); ++k) {
       EXPECT_EQ(m.status[k], Status::kOk) << "sample " << k;
-      for (int j = 8; j <= 10; ++j) {
+      for (int j = tt::solver::mhe::kSSlip0; j < tt::solver::mhe::kNs; ++j) {
         mhe_max_slip = std::max(mhe_max_slip, m.est[k](j));
         mhe_min_slip = std::min(mhe_min_slip, m.est[k](j));
         ekf_max_slip = std::max(ekf_max_slip, e.est[k](j));

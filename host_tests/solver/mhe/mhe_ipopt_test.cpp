@@ -35,7 +35,7 @@ double objective(const Problem& pb, const double* z) {
   const auto& w = pb.win;
   const auto& st = pb.st;
   sv::MheVec<double> s0;
-  for (int i = 0; i < 11; ++i) {
+  for (int i = 0; i < tt::solver::mhe::kNs; ++i) {
     s0(i) = z[2 * kN + i];
   }
   const sv::MheVec<double> ra = w.P * (s0 - w.s_bar);
@@ -180,7 +180,7 @@ TEST(MheIpoptOracle, GaussNewtonAgreesWithIpoptOnRandomWindows) {
       z0[static_cast<std::size_t>(2 * j)] = m->iterate().u(0, j);
       z0[static_cast<std::size_t>(2 * j + 1)] = m->iterate().u(1, j);
     }
-    for (int i = 0; i < 11; ++i) {
+    for (int i = 0; i < tt::solver::mhe::kNs; ++i) {
       z0[static_cast<std::size_t>(2 * kN + i)] = m->iterate().s0(i);
     }
     ASSERT_EQ(m->refine(100, 1e-13), Status::kOk) << "trial " << trial;
@@ -189,12 +189,12 @@ TEST(MheIpoptOracle, GaussNewtonAgreesWithIpoptOnRandomWindows) {
       zgn[static_cast<std::size_t>(2 * j)] = m->iterate().u(0, j);
       zgn[static_cast<std::size_t>(2 * j + 1)] = m->iterate().u(1, j);
     }
-    for (int i = 0; i < 11; ++i) {
+    for (int i = 0; i < tt::solver::mhe::kNs; ++i) {
       zgn[static_cast<std::size_t>(2 * kN + i)] = m->iterate().s0(i);
     }
     // Ipopt on the same problem.
     std::vector<double> xl(kNz, -1e19), xu(kNz, 1e19);
-    for (int b = 8; b <= 10; ++b) {
+    for (int b = tt::solver::mhe::kSSlip0; b < tt::solver::mhe::kNs; ++b) {
       xl[static_cast<std::size_t>(2 * kN + b)] = pb.st.slip_min;
       xu[static_cast<std::size_t>(2 * kN + b)] = pb.st.slip_max;
     }
@@ -211,7 +211,7 @@ TEST(MheIpoptOracle, GaussNewtonAgreesWithIpoptOnRandomWindows) {
     AddIpoptNumOption(ip, const_cast<char*>("bound_frac"), 1e-12);
     AddIpoptStrOption(ip, const_cast<char*>("mu_strategy"), const_cast<char*>("adaptive"));
     std::vector<double> x = z0;
-    for (int b = 8; b <= 10; ++b) {  // strictly inside for the interior point method
+    for (int b = tt::solver::mhe::kSSlip0; b < tt::solver::mhe::kNs; ++b) {  // strictly inside for the interior point method
       auto& v = x[static_cast<std::size_t>(2 * kN + b)];
       v = std::min(std::max(v, pb.st.slip_min + 1e-9), pb.st.slip_max - 1e-9);
     }
@@ -237,7 +237,7 @@ TEST(MheIpoptOracle, GaussNewtonAgreesWithIpoptOnRandomWindows) {
       dmax = std::max(dmax, std::abs(x[static_cast<std::size_t>(i)] - zgn[static_cast<std::size_t>(i)]));
     }
     bool active = false;
-    for (int b = 8; b <= 10; ++b) {
+    for (int b = tt::solver::mhe::kSSlip0; b < tt::solver::mhe::kNs; ++b) {
       active = active || zgn[static_cast<std::size_t>(2 * kN + b)] >= pb.st.slip_max - 1e-9;
     }
     windows_with_active_bound += active ? 1 : 0;

@@ -24,6 +24,7 @@ inline sv::MheVec<double> to_s(const sv::Estimate<double>& e) {
   for (int j = 0; j < sv::kNp; ++j) {
     s(mh::kParamToS[static_cast<std::size_t>(j)]) = e.p(j);
   }
+  s(mh::kSBiasT) = e.steer_bias;
   return s;
 }
 
@@ -35,6 +36,7 @@ sv::Estimate<double> to_double(const sv::Estimate<S>& e) {
   d.quality = e.quality;
   d.consecutive_misses = e.consecutive_misses;
   d.sample = e.sample;
+  d.steer_bias = static_cast<double>(e.steer_bias);
   return d;
 }
 
@@ -94,7 +96,8 @@ inline sv::MheVec<double> first_fix_guess(const std::vector<Sample>& d, double m
   s(5) = s(2) + mh::wrap_pi(s(5) - s(2));
   s(6) = d[0].y(5);
   s(7) = d[0].y(4);
-  s(8) = s(9) = s(10) = 1.0;
+  s(mh::kSBiasT) = 0.0;
+  s(mh::kSMu) = s(mh::kSKappa) = s(mh::kSEta) = 1.0;
   return s;
 }
 

@@ -114,6 +114,7 @@ struct Scenario {
   int dropouts = 11;           // random single GPS misses per 871 samples
   int burst_at = -1;           // start sample of a burst of misses (< 0: none)
   int burst_len = 0;
+  double steer_offset = 0.0;   // zero offset of the tractor's steering sensor [rad] (truth b_t = -offset)
   double lookahead = 2.5;      // pure-pursuit look-ahead [m]
   double trailer_gain = 0.5;   // delta_i = gain * delta_t
   std::uint32_t seed = 1U;
@@ -178,14 +179,14 @@ inline std::vector<Sample> generate(const Scenario& sc) {
     const double beta = x(2) - x(5) - dli;  // hitch-angle identity (PAPER-NOTES 5)
 
     Sample smp;
-    smp.truth << x, sc.v, beta, slips[0], slips[1], slips[2];
+    smp.truth << x, sc.v, beta, -sc.steer_offset, slips[0], slips[1], slips[2];
     smp.u_true << dlt, dli;
     const bool lost = miss[static_cast<std::size_t>(k)];
     smp.y << x(0) + sc.sigma_pos * n01(rng), x(1) + sc.sigma_pos * n01(rng),
         x(3) + sc.sigma_pos * n01(rng), x(4) + sc.sigma_pos * n01(rng),
         beta + sc.sigma_angle * n01(rng), sc.v + sc.sigma_v * n01(rng);
     smp.mask = {!lost, !lost, !lost, !lost, true, true};
-    smp.u_meas << dlt + sc.sigma_angle * n01(rng), dli + sc.sigma_angle * n01(rng);
+    smp.u_meas << dlt + sc.steer_offset + sc.sigma_angle * n01(rng), dli + sc.sigma_angle * n01(rng);
     out.push_back(smp);
 
     // Advance the truth over the interval with the inputs held.

@@ -120,8 +120,8 @@ class TrailerEkf {
  private:
   MheSettings<S> settings_{};
   Model<S> model_{};
-  MheVec<S> s_ = MheVec<S>::Zero();        // 11
-  MheMat<S> Sigma_ = MheMat<S>::Zero();    // 11 x 11 covariance
+  MheVec<S> s_ = MheVec<S>::Zero();        // 12
+  MheMat<S> Sigma_ = MheMat<S>::Zero();    // 12 x 12 covariance
   MheFaultCounters faults_{};
   Input<S> last_u_ = Input<S>::Zero();
   bool initialised_ = false;

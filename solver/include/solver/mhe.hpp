@@ -14,7 +14,8 @@
 //   first window est.quality == kInitialising (est.x/p not valid).
 //
 // Problem per window (nodes k = 0..N at the sample times t_k, intervals k = 0..N-1):
-//   min over s0 = (x_0, v, beta, mu, kappa, eta) and u_0..u_{N-1}
+//   min over s0 = (x_0, v, beta, b_t, mu, kappa, eta) and u_0..u_{N-1}   (b_t: optional
+//   steering bias, mhe_types.hpp; off by default, then fixed at 0)
 //     || P (s0 - s_bar) ||^2                                    arrival cost (P upper tri.)
 //   + sum_k sum_c w_c^2 (h_c(s_k) - y_{k,c})^2   (missing c: zero weight)
 //   + sum_j sum_c wu_c^2 (u_{j,c} - u_m{j,c})^2                measured-input noise
@@ -23,7 +24,7 @@
 // The sum is unscaled (ACADO's convention, PAPER-NOTES 13). The input measured with sample k is
 // applied over interval k (zero-order hold from the sample).
 //
-// Condensed single shooting: z = (u_0, ..., u_{N-1}, s0), kNz = 2 N + 11, the three slips last so
+// Condensed single shooting: z = (u_0, ..., u_{N-1}, s0), kNz = 2 N + 12, the three slips last so
 // the bounded QP (tail_box_qp.hpp) solves each Gauss-Newton step exactly. The arrival cost is a
 // smoothed EKF update on the previous solution (Kuehl et al. 2011) done by Householder QR
 // (householder.hpp), with process noise that bounds its weight: P' P <= diag(1/sigma_process^2).
@@ -93,8 +94,8 @@ class Mhe {
   static constexpr int kNodes = N + 1;
   static constexpr int kNz = 2 * N + mhe::kNs;  ///< condensed variables
   static constexpr int kZs = 2 * N;             ///< offset of s0 in z
-  static constexpr int kArrRows = mhe::kNs + mhe::kNy + kNu + 1 + mhe::kNs + mhe::kNs;  // 42
-  static constexpr int kArrCols = mhe::kNs + kNu + mhe::kNs + 1;                     // 25
+  static constexpr int kArrRows = mhe::kNs + mhe::kNy + kNu + 1 + mhe::kNs + mhe::kNs;  // 45
+  static constexpr int kArrCols = mhe::kNs + kNu + mhe::kNs + 1;                     // 27
 
   using VecZ = Eigen::Matrix<S, kNz, 1>;                       // kNz
   using MatZ = Eigen::Matrix<S, kNz, kNz>;                     // kNz x kNz
@@ -267,7 +268,7 @@ class Mhe {
       if (k > 0) {
         State<S> xn;
         const Input<S> uk = it_.u.col(k - 1);
-        integrate(model_, x, uk, p, settings_.dt, xn);
+        integrate(model_, x, mhe::biased_input(uk, it_.s0, settings_.estimate_steer_bias), p, settings_.dt, xn);
         x = xn;
         const Input<S> du = uk - win_.um.col(k - 1);
         c += weights_.wu2.dot(du.cwiseProduct(du));
@@ -434,7 +435,7 @@ class Mhe {
   ///   wu du                   = -wu (u* - u_m0)         node-0 input noise
   ///   W (d1 - X d0 - Bu du)   = 0                       dynamics with process noise W^-2
   ///   Wmin d1                 = 0                       information floor (weak prior)
-  /// After QR the last 11 x 11 triangle is the new P, and s_bar' = s1* + R33^-1 b3.
+  /// After QR the last 12 x 12 triangle is the new P, and s_bar' = s1* + R33^-1 b3.
   void arrival_update(MheVec<S>& s1) noexcept {
     auto& M = ws_.arr;
     M.setZero();
@@ -442,7 +443,7 @@ class Mhe {
     const Input<S> u0 = it_.u.col(0);
     MheMat<S> X;
     Eigen::Matrix<S, mhe::kNs, kNu> Bu;
-    mhe::transition(model_, s, u0, settings_.dt, s1, &X, &Bu);
+    mhe::transition(model_, s, u0, settings_.dt, s1, &X, &Bu, settings_.estimate_steer_bias);
     constexpr int c0 = 0;
     constexpr int cu = mhe::kNs;
     constexpr int c1 = mhe::kNs + kNu;
@@ -676,7 +677,7 @@ class Mhe {
     Sensitivities<S> sens;
     for (int k = 1; k <= N; ++k) {
       const State<S> xk = it_.xs.col(k - 1);
-      const Input<S> uk = it_.u.col(k - 1);
+      const Input<S> uk = mhe::biased_input<S>(it_.u.col(k - 1), it_.s0, settings_.estimate_steer_bias);
       integrate_sens(model_, xk, uk, p, settings_.dt, sens);
       it_.xs.col(k) = sens.x_next;
       // G <- A G with A = I + four yaw couplings (integrator.hpp); rows theta, psi unchanged.
@@ -700,6 +701,9 @@ class Mhe {
       G.template block<kNx, kNu>(0, ku_old) = sens.B;
       for (int j = 0; j < kNp; ++j) {
         G.col(kZs + mhe::kParamToS[static_cast<std::size_t>(j)]) += sens.P.col(j);
+      }
+      if (settings_.estimate_steer_bias) {  // d x / d b_t = d x / d delta_t of every interval
+        G.col(kZs + mhe::kSBiasT) += sens.B.col(kDeltaT);
       }
       if (k < N) {
         add_node(k, win_.mask[static_cast<std::size_t>(k)], G, 2 * k, H, g, true);
@@ -830,6 +834,7 @@ class Mhe {
   }
 
   void fill_flags(Estimate<S>& out) const noexcept {
+    out.steer_bias = it_.s0(mhe::kSBiasT);
     out.sample = samples_;
     out.consecutive_misses = miss_t_ > miss_i_ ? miss_t_ : miss_i_;
     if (!running_) {
@@ -865,7 +870,7 @@ class Mhe {
     SensRows G = SensRows::Zero();   // 6 x kNz  d x_k / d z (running)
     SensRows GN = SensRows::Zero();  // 6 x kNz  d x_N / d z
     Eigen::Matrix<S, kArrRows, kArrCols> arr =
-        Eigen::Matrix<S, kArrRows, kArrCols>::Zero();  // 42 x 25 arrival-cost QR
+        Eigen::Matrix<S, kArrRows, kArrCols>::Zero();  // 45 x 27 arrival-cost QR
   };
 
   MheSettings<S> settings_{};

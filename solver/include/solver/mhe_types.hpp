@@ -3,11 +3,16 @@
 //
 // STABLE API (additive changes only; used by the firmware's estimator task).
 //
-// Estimated quantities (the paper's V_s, PAPER-NOTES 3): 11, stored in this internal order
-//   s = (x_t, y_t, theta, x_i, y_i, psi, v, beta, mu, kappa, eta)
-//        0    1    2     3    4    5   6   7     8    9     10
+// Estimated quantities (the paper's V_s, PAPER-NOTES 3): 11, plus one optional extension,
+// stored in this internal order
+//   s = (x_t, y_t, theta, x_i, y_i, psi, v, beta, b_t, mu, kappa, eta)
+//        0    1    2     3    4    5   6   7     8    9   10     11
 // i.e. the model state x (dims.hpp) first, then the five model parameters with the three
-// bounded slips last (the Gauss-Newton QP bounds the tail of its variable vector). Outputs use
+// bounded slips last (the Gauss-Newton QP bounds the tail of its variable vector).
+// b_t is an additive bias of the tractor's steering input (a steering-sensor zero offset or a
+// front sliding angle, which the multiplicative slips cannot represent; PAPER-NOTES 6): the
+// model is driven by delta_t + b_t. It is off by default (MheSettings::estimate_steer_bias):
+// then b_t stays 0 and is decoupled from the rest, and the estimator is the paper's. Outputs use
 // the model's own order: x (6) and p = (v, mu, kappa, eta, beta) (dims.hpp).
 //
 // Measurements y = (x_t, y_t, x_i, y_i, beta, v) [m, m, m, m, rad, m/s]; measured inputs
@@ -28,7 +33,7 @@ namespace tt::solver {
 namespace mhe {
 
 // ---- sizes -------------------------------------------------------------------------------
-inline constexpr int kNs = 11;  ///< estimated quantities
+inline constexpr int kNs = 12;  ///< estimated quantities (11 of the paper + b_t)
 inline constexpr int kNy = 6;   ///< measurements
 inline constexpr int kNslip = 3;
 
@@ -45,9 +50,10 @@ inline constexpr int kSYi = 4;
 inline constexpr int kSPsi = 5;
 inline constexpr int kSV = 6;
 inline constexpr int kSBeta = 7;
-inline constexpr int kSMu = 8;
-inline constexpr int kSKappa = 9;
-inline constexpr int kSEta = 10;
+inline constexpr int kSBiasT = 8;  ///< additive tractor steering bias [rad] (extension, off by default)
+inline constexpr int kSMu = 9;
+inline constexpr int kSKappa = 10;
+inline constexpr int kSEta = 11;
 inline constexpr int kSSlip0 = kSMu;  ///< first bounded entry (mu, kappa, eta are the tail)
 
 /// s index of model parameter j (dims.hpp order v, mu, kappa, eta, beta).
@@ -103,6 +109,7 @@ template <typename S>
 struct Estimate {
   State<S> x = State<S>::Zero();   ///< (x_t, y_t, theta, x_i, y_i, psi) at the newest sample
   Params<S> p = Params<S>::Zero(); ///< (v, mu, kappa, eta, beta); mu, kappa, eta in the bounds
+  S steer_bias = S(0);             ///< b_t [rad] (0 unless MheSettings::estimate_steer_bias)
   EstimateQuality quality = EstimateQuality::kInitialising;
   std::uint16_t consecutive_misses = 0U;  ///< max over the two GPS antennas
   std::uint32_t sample = 0U;              ///< samples received since init()
@@ -124,6 +131,9 @@ struct MheSettings {
   /// Std dev [rad] of the articulation identity theta - psi = beta + delta_i (PAPER-NOTES 5)
   /// used as a pseudo-measurement at nodes 0..N-1; <= 0 disables it (the paper's cost).
   S sigma_hitch = S(0.0175);
+  /// Estimate the additive tractor steering bias b_t (s index kSBiasT) as a random walk; the
+  /// model is then driven by delta_t + b_t. false (default): b_t = 0, the paper's estimator.
+  bool estimate_steer_bias = false;
   MheVec<S> sigma_init;           ///< initial arrival-cost std devs (paper's V_s), s order
   MheVec<S> sigma_process;        ///< per-sample random-walk std devs (arrival cost), s order
   MheVec<S> sigma_max;            ///< largest std dev the arrival cost may reach, s order
@@ -142,12 +152,13 @@ struct MheSettings {
     sigma_u << S(mhe::kSigmaDelta), S(mhe::kSigmaDelta);
     sigma_du << S(0), S(0);
     // V_s of the paper read as standard deviations (PAPER-NOTES 9), in s order.
-    sigma_init << S(10), S(10), S(0.1), S(10), S(10), S(0.1), S(0.1), S(0.1745), S(0.25),
-        S(0.25), S(0.25);
+    // b_t (extension): 2 deg initial, 0.1 deg per sample, at most 6 deg.
+    sigma_init << S(10), S(10), S(0.1), S(10), S(10), S(0.1), S(0.1), S(0.1745), S(0.035),
+        S(0.25), S(0.25), S(0.25);
     // Per 0.2 s sample: positions, yaws, v, beta, mu, kappa, eta (docs/mhe.md).
     sigma_process << S(0.005), S(0.005), S(0.002), S(0.005), S(0.005), S(0.002), S(0.02), S(0.02),
-        S(0.02), S(0.02), S(0.02);
-    sigma_max << S(100), S(100), S(3), S(100), S(100), S(3), S(5), S(1), S(1), S(1), S(1);
+        S(0.0017), S(0.02), S(0.02), S(0.02);
+    sigma_max << S(100), S(100), S(3), S(100), S(100), S(3), S(5), S(1), S(0.1), S(1), S(1), S(1);
   }
 };
 
@@ -254,13 +265,27 @@ inline void sanitize_input(const Input<S>& u, Input<S>& last_valid, MheFaultCoun
   }
 }
 
-/// One sample of the full 11-state transition (parameters are random walks with zero mean
-/// increment): s+ = F(s, u) and optionally X = dF/ds (11 x 11), Bu = dF/du (11 x 2).
+/// The model input of the estimator: the tractor's steering plus b_t when it is estimated.
 template <typename S>
-inline void transition(const Model<S>& model, const MheVec<S>& s, const Input<S>& u, S dt,
-                       MheVec<S>& s_next, MheMat<S>* X, Eigen::Matrix<S, kNs, kNu>* Bu) noexcept {
+[[nodiscard]] inline Input<S> biased_input(const Input<S>& u, const MheVec<S>& s, bool with_bias) noexcept {
+  Input<S> ub = u;
+  if (with_bias) {
+    ub(kDeltaT) += s(kSBiasT);
+  }
+  return ub;
+}
+
+/// One sample of the full state transition (parameters are random walks with zero mean
+/// increment): s+ = F(s, u) and optionally X = dF/ds (12 x 12), Bu = dF/du (12 x 2).
+/// with_bias: the model is driven by delta_t + b_t (else b_t is decoupled: its column of X is
+/// the unit vector).
+template <typename S>
+inline void transition(const Model<S>& model, const MheVec<S>& s, const Input<S>& u_meas, S dt,
+                       MheVec<S>& s_next, MheMat<S>* X, Eigen::Matrix<S, kNs, kNu>* Bu,
+                       bool with_bias = false) noexcept {
   const Params<S> p = params_of(s);
   const State<S> x = s.template head<kNx>();
+  const Input<S> u = biased_input(u_meas, s, with_bias);
   s_next = s;
   if (X == nullptr) {
     State<S> xn;
@@ -275,6 +300,9 @@ inline void transition(const Model<S>& model, const MheVec<S>& s, const Input<S>
   X->template topLeftCorner<kNx, kNx>() = sens.A;
   for (int j = 0; j < kNp; ++j) {
     X->col(kParamToS[static_cast<std::size_t>(j)]).template head<kNx>() = sens.P.col(j);
+  }
+  if (with_bias) {
+    X->col(kSBiasT).template head<kNx>() = sens.B.col(kDeltaT);
   }
   if (Bu != nullptr) {
     Bu->setZero();

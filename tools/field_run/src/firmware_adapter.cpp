@@ -148,6 +148,12 @@ void apply_ctl_tuning(const scenario::Scenario& sc, fw::AppConfig& cfg) {
   //    measured optimum of 3 / 10 / 30 s.
   constexpr float kTrimTauS = 10.0F;
   cfg.guidance.trim_tau_s = kTrimTauS;
+  // 6. Offset-free steering (docs/ctl.md section 7): the NMHE estimates an additive bias of the
+  //    tractor's steering angle (the 0.5 deg sensor zero offset and the front sliding angle,
+  //    which the slips cannot represent), and the task corrects the angle by it for the
+  //    references and the CeNMPC and converts the published reference back.
+  cfg.mhe.estimate_steer_bias = true;
+  cfg.est_ctrl.steer_bias_from_estimator = true;
 }
 
 class FirmwareController final : public ControllerUnderTest {
