@@ -129,6 +129,42 @@ TEST(EstCtrl, DelayCompensationPredictsTheEstimateToActuation) {
   EXPECT_EQ(r.task.predict_skipped_total(), 1U);
 }
 
+TEST(EstCtrl, SteeringBiasCorrectsTheControllerAngleAndThePublishedReference) {
+  // Off (the default): an estimated bias is ignored.
+  {
+    Rig r;
+    r.est.next.steer_bias_rad = 0.02F;
+    EXPECT_FLOAT_EQ(r.cycle().cmd.delta_t_ref_rad, 0.1F);
+    EXPECT_FLOAT_EQ(r.task.steer_bias(), 0.0F);
+  }
+  Rig r;
+  tt::fw::EstCtrlConfig c{};
+  c.steer_bias_from_estimator = true;
+  r.task.configure(c, tt::fw::GuidanceConfig{}, r.geo, &r.path);
+  r.task.bind(&r.est, &r.ctrl);
+  r.snap.steer.delta_t_rad = 0.05F;
+  r.est.next.steer_bias_rad = 0.02F;  // true angle = measured + 0.02
+  const auto& o = r.cycle();
+  EXPECT_FLOAT_EQ(r.est.last_meas.u_meas[0], 0.05F);  // the NMHE gets the measured angle
+  EXPECT_FLOAT_EQ(r.task.steer_bias(), 0.02F);
+  EXPECT_FLOAT_EQ(o.cmd.delta_t_ref_rad, 0.1F - 0.02F);  // plan 0.1 (true) -> measured space
+  EXPECT_FLOAT_EQ(o.cmd.delta_i_ref_rad, -0.05F);         // the trailer channel is untouched
+  r.cycle();
+  EXPECT_FLOAT_EQ(r.ctrl.last_req.u_prev[0], 0.1F);  // the CeNMPC sees its own (true) angle
+  // Bounded bias, and a non-finite one is counted and the last bias kept.
+  r.est.next.steer_bias_rad = 0.5F;
+  r.cycle();
+  EXPECT_FLOAT_EQ(r.task.steer_bias(), c.steer_bias_max_rad);
+  r.est.next.steer_bias_rad = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_TRUE(std::isfinite(r.cycle().cmd.delta_t_ref_rad));
+  EXPECT_FLOAT_EQ(r.task.steer_bias(), c.steer_bias_max_rad);
+  EXPECT_EQ(r.task.steer_bias_rejected_total(), 1U);
+  // The published reference stays inside the bound after the conversion.
+  r.est.next.steer_bias_rad = -0.03F;
+  r.ctrl.base_t = r.geo.delta_t_max_rad;
+  EXPECT_FLOAT_EQ(r.cycle().cmd.delta_t_ref_rad, r.geo.delta_t_max_rad);
+}
+
 TEST(EstCtrl, ConvergedAfterConfiguredStreakOfFixes) {
   Rig r;
   for (std::uint32_t k = 1U; k < tt::fw::EstCtrlConfig{}.converge_cycles; ++k) {

@@ -37,8 +37,10 @@ class FakeEstimator final : public fw::IEstimator {
     ++prepares;
     return prepare_status;
   }
+  fw::EstimatorMeasurement last_meas{};  ///< what the last feedback() was given
   solver::Status feedback(const fw::EstimatorMeasurement& m, fw::EstimateMsg& out) noexcept override {
     ++feedbacks;
+    last_meas = m;
     ManualClock::ticks() += burn_ticks;
     out = next;
     if (follow_gnss && (m.valid_mask & fw::kYTractorPos) != 0U) {

@@ -1,6 +1,10 @@
 tt_add_gtest(test_solver_mhe
   SOURCES qp_test.cpp arrival_test.cpp mhe_test.cpp
   LIBS tt::solver)
+# The optional steering bias b_t and the offset-free NMHE -> CeNMPC loop (docs/ctl.md section 7).
+tt_add_gtest(test_solver_mhe_bias
+  SOURCES steer_bias_test.cpp
+  LIBS tt::solver)
 # Whole-lap and five-lap runs: several seconds in Debug, longer under sanitizers/qemu.
 tt_add_gtest(test_solver_mhe_accuracy
   SOURCES mhe_accuracy_test.cpp

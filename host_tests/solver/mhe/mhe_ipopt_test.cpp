@@ -47,7 +47,11 @@ double objective(const Problem& pb, const double* z) {
       sv::Input<double> u;
       u << z[2 * (k - 1)], z[2 * (k - 1) + 1];
       sv::State<double> xn;
-      sv::integrate(pb.model, x, u, p, st.dt, xn);
+      sv::Input<double> ub = u;  // the optional steering bias b_t drives the model too
+      if (st.estimate_steer_bias) {
+        ub(0) += s0(tt::solver::mhe::kSBiasT);
+      }
+      sv::integrate(pb.model, x, ub, p, st.dt, xn);
       x = xn;
       for (int j = 0; j < 2; ++j) {
         const double du = (u(j) - w.um(j, k - 1)) / st.sigma_u(j);
@@ -166,9 +170,14 @@ TEST(MheIpoptOracle, GaussNewtonAgreesWithIpoptOnRandomWindows) {
       sc.burst_at = sc.samples - 4;  // missing fixes inside the window
       sc.burst_len = 2;
     }
+    sv::MheSettings<double> settings;
+    if (trial % 2 == 0) {  // the steering-bias extension on, with a sensor offset to find
+      sc.steer_offset = 0.0175;
+      settings.estimate_steer_bias = true;
+    }
     const auto d = generate(sc);
     auto m = std::make_unique<MheD>();
-    const Trace tr = run_mhe<double, kN>(d, sv::MheSettings<double>{}, m.get());
+    const Trace tr = run_mhe<double, kN>(d, settings, m.get());
     ASSERT_TRUE(m->running());
     // Perturb the iterate so the oracle and Gauss-Newton both have work to do.
     Problem pb;

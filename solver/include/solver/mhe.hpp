@@ -518,6 +518,9 @@ class Mhe {
     if (ok && R33.allFinite() && d1.allFinite()) {
       win_.P = R33;
       win_.s_bar = s1 + d1;
+      if (!settings_.estimate_steer_bias) {
+        win_.s_bar(mhe::kSBiasT) = S(0);
+      }
     } else {
       ++counters_.failed_steps;
       win_.s_bar = s1;  // keep the old weight, move the prior with the solution
@@ -767,6 +770,9 @@ class Mhe {
       it_.u(1, j) += ws_.dz(2 * j + 1);
     }
     it_.s0 += ws_.dz.template segment<mhe::kNs>(kZs);
+    if (!settings_.estimate_steer_bias) {
+      it_.s0(mhe::kSBiasT) = S(0);  // off: exactly the paper's estimator (no rounding drift)
+    }
     for (int i = mhe::kSSlip0; i < mhe::kNs; ++i) {
       it_.s0(i) = clamp_slip(it_.s0(i));
     }
