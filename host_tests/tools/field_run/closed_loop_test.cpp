@@ -7,8 +7,9 @@
 //   its bounds, no safe stop). It is disabled because the firmware of this build misses the
 //   goals (figures and the reason in docs/sim.md, "What the closed loop showed"); enable it by
 //   removing the DISABLED_ prefix when it passes (`--gtest_also_run_disabled_tests` runs it now).
-//   Measured with the ctl commissioning (docs/ctl.md): tractor 8.73 / 9.33 cm, trailer
-//   10.45 / 17.21 cm (straight / curved); the tractor's curve goal passes, the other three miss.
+//   Measured with the ctl commissioning incl. the NMHE's steering bias (docs/ctl.md section 7):
+//   tractor 5.12 / 6.67 cm, trailer 6.46 / 13.30 cm (straight / curved); the tractor's curve
+//   goal passes, the other three miss.
 #include <gtest/gtest.h>
 
 #include <string>
