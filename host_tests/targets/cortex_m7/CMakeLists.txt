@@ -39,12 +39,47 @@ add_test(NAME m7.io_drivers COMMAND m7_io_drivers)
 set_tests_properties(m7.io_drivers PROPERTIES LABELS "target;m7" TIMEOUT 120
   FAIL_REGULAR_EXPRESSION "FAIL|FAULT")
 
-# 5. Whole-firmware image (tt::fw::App with the real solvers, processor-in-the-loop): links
-#    under the no-heap guard and reports per-task worst cases in instruction-counted ticks.
-add_executable(m7_fw_app fw_app_main.cpp)
+# 5. Whole-firmware image (tt::fw::App with the real solvers, processor-in-the-loop, 60 s):
+#    links under the no-heap guard, prints the closed-loop trace and the firmware's perf
+#    counters (host_tests/targets/pil, shared with the host twin below).
+set(TT_PIL_DIR ${CMAKE_SOURCE_DIR}/host_tests/targets/pil)
+add_executable(m7_fw_app fw_app_main.cpp ${TT_PIL_DIR}/pil_loop.cpp)
+target_include_directories(m7_fw_app PRIVATE ${TT_PIL_DIR})
 target_link_libraries(m7_fw_app PRIVATE tt::firmware tt::solver tt::drivers tt::board)
 tt_control_path(m7_fw_app)
 tt_mcu_image(m7_fw_app)
 add_test(NAME m7.fw_app COMMAND m7_fw_app)
-set_tests_properties(m7.fw_app PROPERTIES LABELS "target;m7;long" TIMEOUT 600
+set_tests_properties(m7.fw_app PROPERTIES LABELS "target;m7" TIMEOUT 600
   FAIL_REGULAR_EXPRESSION "FAIL|FAULT")
+
+# 5b. The same image with the float libm pinned (pil_exact_libm.cpp), for the bit-exact
+#     agreement check against pil_twin_exact_libm.
+add_executable(m7_fw_app_exact_libm fw_app_main.cpp ${TT_PIL_DIR}/pil_loop.cpp ${TT_PIL_DIR}/pil_exact_libm.cpp)
+target_include_directories(m7_fw_app_exact_libm PRIVATE ${TT_PIL_DIR})
+target_link_libraries(m7_fw_app_exact_libm PRIVATE tt::firmware tt::solver tt::drivers tt::board)
+tt_control_path(m7_fw_app_exact_libm)
+tt_mcu_image(m7_fw_app_exact_libm)
+foreach(fn sinf cosf sincosf tanf atanf asinf atan2f)
+  target_link_options(m7_fw_app_exact_libm PRIVATE -Wl,--wrap=${fn})
+endforeach()
+
+# 6. Host twin of the PIL image (twin/: the same sources built with the host compiler as a
+#    separate project, so this preset needs no other build) and the agreement check.
+include(ExternalProject)
+find_program(TT_HOST_CXX NAMES g++ c++ REQUIRED NO_CMAKE_FIND_ROOT_PATH)
+find_program(TT_HOST_CC NAMES gcc cc REQUIRED NO_CMAKE_FIND_ROOT_PATH)
+set(TT_PIL_TWIN_DIR ${CMAKE_BINARY_DIR}/pil_twin)
+ExternalProject_Add(pil_twin_host
+  SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/twin
+  BINARY_DIR ${TT_PIL_TWIN_DIR}
+  CMAKE_ARGS -DCMAKE_BUILD_TYPE=Release -DCMAKE_C_COMPILER=${TT_HOST_CC} -DCMAKE_CXX_COMPILER=${TT_HOST_CXX}
+  INSTALL_COMMAND ""
+  BUILD_ALWAYS ON
+  BUILD_BYPRODUCTS ${TT_PIL_TWIN_DIR}/pil_twin ${TT_PIL_TWIN_DIR}/pil_twin_exact_libm)
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME m7.pil_agreement
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tools/audit/pil_compare.py
+    --image $<TARGET_FILE:m7_fw_app> --image-exact $<TARGET_FILE:m7_fw_app_exact_libm>
+    --twin ${TT_PIL_TWIN_DIR}/pil_twin --twin-exact ${TT_PIL_TWIN_DIR}/pil_twin_exact_libm
+    --out-dir ${TT_M7_AUDIT_DIR} -- ${CMAKE_CROSSCOMPILING_EMULATOR})
+set_tests_properties(m7.pil_agreement PROPERTIES LABELS "target;m7;pil" TIMEOUT 600)
