@@ -32,6 +32,13 @@ set(TT_HEAP_WRAP_FLAGS "${TT_HEAP_WRAP_FLAGS}" CACHE INTERNAL "")
 set(TT_M7_STACK_BYTES 32768 CACHE STRING "Main stack of every Cortex-M7 image (bytes)")
 set(TT_M7_FLASH_BUDGET_BYTES 524288 CACHE STRING "Flash budget of a Cortex-M7 image (bytes)")
 set(TT_M7_RAM_BUDGET_BYTES 262144 CACHE STRING "Static RAM budget (data + bss, stack excluded) of a Cortex-M7 image (bytes)")
+# The whole-firmware image holds tt::fw::App (about 490 KiB: flight recorder, NMHE window,
+# condensed NMPC): its static RAM budget is sized for the named target, an i.MX RT1062
+# (1 MiB on-chip SRAM: 512 KiB FlexRAM + 512 KiB OCRAM), leaving room for the stack, the
+# board's buffers and growth. An STM32H743 (largest contiguous SRAM: 512 KiB AXI) would need
+# the App split over two regions. docs/pil.md.
+set(TT_M7_FW_RAM_BUDGET_BYTES 589824 CACHE STRING "Static RAM budget of the whole-firmware image m7_fw_app (bytes)")
+set(TT_M7_FW_FLASH_BUDGET_BYTES 262144 CACHE STRING "Flash budget of the whole-firmware image m7_fw_app (bytes)")
 set(TT_M7_AUDIT_DIR ${CMAKE_BINARY_DIR}/audit CACHE INTERNAL "")
 set(TT_M7_INDIRECT_CALLS ${CMAKE_CURRENT_SOURCE_DIR}/indirect_calls.txt CACHE INTERNAL "")
 
@@ -53,20 +60,27 @@ function(tt_mcu_image target)
     VERBATIM)
 endfunction()
 
-# tt_mcu_audit(<image> [HANDLERS <isr>...] [TASKS <fn>...] [MEASURE]): CTest cases
+# tt_mcu_audit(<image> [HANDLERS <isr>...] [TASKS <fn>...] [MEASURE]
+#              [RAM_BUDGET <bytes>] [FLASH_BUDGET <bytes>]): CTest cases
 #   m7.<image>.memory  text/rodata/data/bss per module, largest objects, flash and RAM budgets
 #   m7.<image>.stack   worst-case stack per entry point from .ci/.su and disassembly; fails on
 #                      recursion, unbounded frames or a bound above TT_M7_STACK_BYTES; with
 #                      MEASURE also runs the image and compares with its painted high-water mark
 # Reports go to build/cortex-m7/audit/<image>-{memory,stack}.{md,json}.
 function(tt_mcu_audit target)
-  cmake_parse_arguments(ARG "MEASURE" "" "HANDLERS;TASKS" ${ARGN})
+  cmake_parse_arguments(ARG "MEASURE" "RAM_BUDGET;FLASH_BUDGET" "HANDLERS;TASKS" ${ARGN})
+  if(NOT ARG_RAM_BUDGET)
+    set(ARG_RAM_BUDGET ${TT_M7_RAM_BUDGET_BYTES})
+  endif()
+  if(NOT ARG_FLASH_BUDGET)
+    set(ARG_FLASH_BUDGET ${TT_M7_FLASH_BUDGET_BYTES})
+  endif()
   find_package(Python3 REQUIRED COMPONENTS Interpreter)
   file(MAKE_DIRECTORY ${TT_M7_AUDIT_DIR})
   add_test(NAME m7.${target}.memory
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tools/audit/memory_audit.py
       --map $<TARGET_FILE:${target}>.map --elf $<TARGET_FILE:${target}>
-      --budget-flash ${TT_M7_FLASH_BUDGET_BYTES} --budget-ram ${TT_M7_RAM_BUDGET_BYTES}
+      --budget-flash ${ARG_FLASH_BUDGET} --budget-ram ${ARG_RAM_BUDGET}
       --out-md ${TT_M7_AUDIT_DIR}/${target}-memory.md --out-json ${TT_M7_AUDIT_DIR}/${target}-memory.json)
   set(_handlers SysTick_Handler _ZN12_GLOBAL__N_117hardfault_handlerEv ${ARG_HANDLERS})
   set(_args)

@@ -36,12 +36,23 @@ class Graph:
         self.kind = {}         # function -> "static" | "dynamic" | "dynamic,bounded" | "asm"
         self.calls = {}        # function -> set of callees
         self.origin = {}       # function -> where the frame came from
+        self.local = {}        # symbol -> [".ci" names "<file>:<symbol>"] of file-local functions
+
+    def resolve(self, name):
+        """A symbol as the graph knows it: itself, or the file-local .ci node of that symbol
+        (the one with the largest frame if several translation units define it)."""
+        if name in self.frame:
+            return name
+        cands = [c for c in self.local.get(name, ()) if c in self.frame]
+        return max(cands, key=lambda c: self.frame[c]) if cands else name
 
     def add_fn(self, name, frame, kind, origin):
         if name in self.frame and self.origin[name] != "disasm":
             # Same symbol in two TUs (inline functions): keep the larger frame.
             self.frame[name] = max(self.frame[name], frame)
             return
+        if ":" in name:
+            self.local.setdefault(name.rsplit(":", 1)[1], []).append(name)
         self.frame[name] = frame
         self.kind[name] = kind
         self.origin[name] = origin
@@ -62,23 +73,34 @@ def parse_ci(path, g, unresolved_local):
         g.calls.setdefault(src, set()).add(dst)
 
 
-def parse_disasm(elf, objdump, g):
+def parse_disasm(elf, objdump, g, linked):
     out = subprocess.run([objdump, "-d", "--no-show-raw-insn", elf], check=True,
                          capture_output=True, text=True).stdout
     fn = None
+    raw = None
     for line in out.splitlines():
         m = re.match(r"^[0-9a-f]+ <([^>]+)>:$", line)
         if m:
-            fn = m.group(1)
+            raw = m.group(1)
+            linked.add(raw)
+            fn = g.resolve(raw)  # a file-local function: .ci names it "<file>:<symbol>"
             if fn not in g.frame:
                 g.add_fn(fn, 0, "asm", "disasm")
             continue
-        if fn is None or g.origin.get(fn) != "disasm":
+        if fn is None:
             continue
         ins = line.split("\t")
         if len(ins) < 3:
             continue
         op, args = ins[1].strip(), ins[2].strip() if len(ins) > 2 else ""
+        if g.origin.get(fn) != "disasm":
+            # Project function (frame from .ci): add the calls the linked code really makes
+            # (libgcc helpers chosen late, e.g. __aeabi_uldivmod where the .ci names ldivmod).
+            if op in ("bl", "blx", "b.w", "b") and "<" in args:
+                mt = re.search(r"<([^>+]+)(?:\+0x[0-9a-f]+)?>", args)
+                if mt and mt.group(1) != raw and g.resolve(mt.group(1)) != fn:
+                    g.calls[fn].add(mt.group(1))
+            continue
         if op in ("push", "push.w") or (op.startswith("stmdb") and args.startswith("sp!")):
             regs = re.search(r"\{([^}]*)\}", args)
             if regs:
@@ -95,7 +117,7 @@ def parse_disasm(elf, objdump, g):
         elif op in ("bl", "blx", "b.w", "b") and "<" in args:
             mt = re.search(r"<([^>+]+)(?:\+0x[0-9a-f]+)?>", args)
             target = mt.group(1) if mt else None
-            if target is not None and target != fn:  # a branch into another function (or its middle)
+            if target is not None and target != raw:  # a branch into another function (or its middle)
                 g.calls[fn].add(target)
         elif op == "blx":  # register-indirect call in library code
             g.calls[fn].add("__indirect_call")
@@ -134,7 +156,7 @@ def demangle(names):
         return {n: n for n in names}
 
 
-def worst(g, rules, entry, errors):
+def worst(g, rules, entry, errors, linked, notes):
     """Deepest path from entry: (bytes, path). Iterative DFS with cycle detection (no recursion)."""
     memo = {}
     # Explicit stack of (function, iterator over callees, best so far)
@@ -145,11 +167,13 @@ def worst(g, rules, entry, errors):
                 targets = [t for rx, ts in rules if rx.search(fn) for t in ts]
                 if not targets:
                     errors.append(f"unresolved indirect call in {fn}")
-                out.extend(targets)
+                # A target that is not linked into this image cannot be called from it.
+                out.extend(g.resolve(t) for t in targets if t in linked)
             else:
-                out.append(c)
+                out.append(g.resolve(c))
         return out
 
+    entry = g.resolve(entry)
     if entry not in g.frame:
         errors.append(f"entry point {entry} not found")
         return 0, []
@@ -180,7 +204,10 @@ def worst(g, rules, entry, errors):
                 best_child[fn] = memo[nxt]
             continue
         if nxt not in g.frame:
-            errors.append(f"no frame information for {nxt} (called from {fn})")
+            if nxt.rsplit(":", 1)[-1] not in linked:  # .ci edge to a helper the linked code does not call
+                notes.add(f"{nxt} (named in the .ci of {fn}) is not linked: edge dropped")
+            else:
+                errors.append(f"no frame information for {nxt} (called from {fn})")
             continue
         stack.append((nxt, iter(callees(nxt))))
         on_path.add(nxt)
@@ -209,17 +236,19 @@ def main():
     files = sorted(f for d in a.ci_dir for f in glob.glob(os.path.join(d, "**", "*.ci"), recursive=True))
     for f in files:
         parse_ci(f, g, unresolved)
+    linked = set()
     try:
-        parse_disasm(a.elf, a.objdump, g)
+        parse_disasm(a.elf, a.objdump, g, linked)
     except (OSError, subprocess.CalledProcessError) as e:
         print(f"stack_audit: cannot disassemble {a.elf}: {e}", file=sys.stderr)
         return 1
     rules = load_indirect(a.indirect)
 
     errors = []
+    notes = set()
     results = {}
     for ep in [a.entry] + a.handler + a.task:
-        results[ep] = worst(g, rules, ep, errors)
+        results[ep] = worst(g, rules, ep, errors, linked, notes)
     main_bound = results[a.entry][0]
     handler_bound = max([results[h][0] for h in a.handler], default=0)
     total = main_bound + (handler_bound + EXC_FRAME_FPU if a.handler else 0)
@@ -250,6 +279,8 @@ def main():
     if total > a.stack_size:
         errors.append(f"bound {total} B exceeds the configured stack {a.stack_size} B")
     lines += ["", "Findings: " + ("none" if not errors else "")] + [f"- {e}" for e in sorted(set(errors))]
+    if notes:
+        lines += ["", "Notes:"] + [f"- {n}" for n in sorted(notes)]
     report = "\n".join(lines) + "\n"
     print(report)
     if a.out_md:

@@ -51,6 +51,17 @@ tt_mcu_image(m7_fw_app)
 add_test(NAME m7.fw_app COMMAND m7_fw_app)
 set_tests_properties(m7.fw_app PROPERTIES LABELS "target;m7" TIMEOUT 600
   FAIL_REGULAR_EXPRESSION "FAIL|FAULT")
+# Memory and stack audit: every scheduler task and the scheduler tick (App::tick) as entry
+# points besides Reset_Handler and the handlers; the painted high-water mark of the PIL run
+# must stay within the static bound.
+tt_mcu_audit(m7_fw_app MEASURE
+  RAM_BUDGET ${TT_M7_FW_RAM_BUDGET_BYTES} FLASH_BUDGET ${TT_M7_FW_FLASH_BUDGET_BYTES}
+  TASKS
+    _ZN2tt2fw3App4tickEyRKNS0_12SensorInputsERNS0_15ActuatorOutputsE
+    _ZN2tt2fw3App10task_senseERS1_y _ZN2tt2fw3App14task_superviseERS1_y
+    _ZN2tt2fw3App11task_est_fbERS1_y _ZN2tt2fw3App10task_steerERS1_y
+    _ZN2tt2fw3App10task_speedERS1_y _ZN2tt2fw3App11task_recordERS1_y
+    _ZN2tt2fw3App13task_mhe_prepERS1_y _ZN2tt2fw3App14task_nmpc_prepERS1_y)
 
 # 5b. The same image with the float libm pinned (pil_exact_libm.cpp), for the bit-exact
 #     agreement check against pil_twin_exact_libm.

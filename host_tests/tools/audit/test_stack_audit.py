@@ -1,6 +1,8 @@
 """Tests of tools/audit/stack_audit.py on synthetic .ci call graphs (no ELF needed: the
-disassembly step is given an empty listing through a fake objdump)."""
+disassembly step is given a synthetic listing through a fake objdump: by default one label per
+.ci node, i.e. every function is linked)."""
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -19,13 +21,18 @@ def edge(a, b):
 
 
 class StackAudit(unittest.TestCase):
-    def run_tool(self, ci_text, extra=(), indirect=""):
+    def run_tool(self, ci_text, extra=(), indirect="", disasm=None):
+        if disasm is None:  # every .ci node is linked (symbol = title without a "<file>:" prefix)
+            titles = re.findall(r'node: \{ title: "([^"]+)"', ci_text)
+            disasm = "".join(f"00000000 <{t.rsplit(':', 1)[-1]}>:\n" for t in titles)
         with tempfile.TemporaryDirectory() as d:
             with open(os.path.join(d, "a.cpp.ci"), "w") as f:
                 f.write('graph: { title: "a.cpp"\n' + ci_text + "}\n")
+            with open(os.path.join(d, "listing.txt"), "w") as f:
+                f.write(disasm)
             objdump = os.path.join(d, "objdump")
             with open(objdump, "w") as f:
-                f.write("#!/bin/sh\necho\n")
+                f.write(f"#!/bin/sh\ncat {os.path.join(d, 'listing.txt')}\n")
             os.chmod(objdump, 0o755)
             ind = os.path.join(d, "ind.txt")
             with open(ind, "w") as f:
@@ -67,10 +74,37 @@ class StackAudit(unittest.TestCase):
         self.assertEqual(rc, 1)
         self.assertIn("exceeds the configured stack", out)
 
-    def test_unknown_callee_fails(self):
-        rc, out = self.run_tool(node("main", 16) + edge("main", "nowhere"))
+    def test_unknown_entry_point_fails(self):
+        rc, out = self.run_tool(node("main", 16), extra=("--task", "nowhere"))
         self.assertEqual(rc, 1)
-        self.assertIn("no frame information for nowhere", out)
+        self.assertIn("entry point nowhere not found", out)
+
+    def test_indirect_target_not_linked_is_skipped(self):
+        ci = node("main", 16) + node("cb", 40) + node("other", 400) + edge("main", "__indirect_call")
+        listing = "00000000 <main>:\n00000010 <cb>:\n"  # "other" is not in this image
+        rc, out = self.run_tool(ci, indirect="^main$ : cb other\n", disasm=listing)
+        self.assertEqual(rc, 0, out)
+        self.assertIn("| `main` | 56 |", out)
+
+    def test_ci_callee_not_linked_is_a_note(self):
+        rc, out = self.run_tool(node("main", 16) + edge("main", "__aeabi_ldivmod"))
+        self.assertEqual(rc, 0, out)
+        self.assertIn("__aeabi_ldivmod (named in the .ci of main) is not linked", out)
+
+    def test_calls_of_the_linked_code_are_added(self):
+        # The .ci of main names no callee, the linked code calls a libgcc helper (push of 3 regs).
+        listing = ("00000000 <main>:\n   0:\tbl\t20 <__aeabi_uldivmod>\n"
+                   "00000020 <__aeabi_uldivmod>:\n  20:\tpush\t{r4, r5, lr}\n")
+        rc, out = self.run_tool(node("main", 16), disasm=listing)
+        self.assertEqual(rc, 0, out)
+        self.assertIn("| `main` | 28 |", out)
+
+    def test_file_local_function_is_resolved(self):
+        # .ci names file-local functions "<file>:<symbol>"; the ELF and the rules use the symbol.
+        ci = node("main", 16) + node("/src/a.cpp:_ZN12_GLOBAL__N_12cbEv", 24) + edge("main", "__indirect_call")
+        rc, out = self.run_tool(ci, indirect="^main$ : _ZN12_GLOBAL__N_12cbEv\n")
+        self.assertEqual(rc, 0, out)
+        self.assertIn("| `main` | 40 |", out)
 
 
 if __name__ == "__main__":
