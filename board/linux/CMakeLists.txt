@@ -14,6 +14,21 @@ if(TT_SANITIZE)
   target_compile_options(tt_io_monitor PRIVATE -fno-sanitize=vptr)  # the board is built -fno-rtti
 endif()
 
+# The deployable steering controller (board/linux/main: main(), path file; tt::fw::App on the
+# Linux board HAL, 100 Hz absolute-deadline loop).
+add_executable(tt_steering main/tt_steering.cpp main/path_file_linux.cpp)
+target_include_directories(tt_steering PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/main)
+target_link_libraries(tt_steering PRIVATE tt::board tt::firmware)
+tt_control_path(tt_steering)
+if(TT_SANITIZE)
+  target_compile_options(tt_steering PRIVATE -fno-sanitize=vptr)  # the board is built -fno-rtti
+endif()
+# The path-file parser as a library for its host tests.
+add_library(tt_board_linux_path STATIC main/path_file_linux.cpp)
+target_include_directories(tt_board_linux_path PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/main)
+target_link_libraries(tt_board_linux_path PUBLIC tt::firmware)
+tt_control_path(tt_board_linux_path)
+
 # Install ("flashing" for the Linux PLC): DESTDIR=<staging root> cmake --install <build>.
 # The PLC image installs under /usr (unit and tool paths are fixed at configure time).
 if(TT_TARGET STREQUAL "aarch64-linux" AND CMAKE_INSTALL_PREFIX_INITIALIZED_TO_DEFAULT)
@@ -27,3 +42,26 @@ endif()
 configure_file(dist/tt-steering.service ${CMAKE_CURRENT_BINARY_DIR}/tt-steering.service @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/tt-steering.service DESTINATION lib/systemd/system COMPONENT plc)
 install(FILES dist/steering.conf DESTINATION ${CMAKE_INSTALL_FULL_SYSCONFDIR}/tt-steering COMPONENT plc)
+install(FILES dist/path.csv DESTINATION ${CMAKE_INSTALL_FULL_SYSCONFDIR}/tt-steering COMPONENT plc)
+
+# Debian package of the PLC component (aarch64 build): `cpack -G DEB` in the build folder gives
+# tt-steering_<version>_arm64.deb with the binaries, the configuration (as conffiles) and the unit.
+if(TT_TARGET STREQUAL "aarch64-linux")
+  set(CPACK_GENERATOR DEB)
+  set(CPACK_PACKAGE_NAME tt-steering)
+  set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
+  set(CPACK_PACKAGE_CONTACT "tractor-trailer steering team")
+  set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "${PROJECT_DESCRIPTION}")
+  set(CPACK_DEBIAN_PACKAGE_ARCHITECTURE arm64)
+  set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+  set(CPACK_DEBIAN_PACKAGE_DEPENDS "iproute2")
+  set(CPACK_DEBIAN_PACKAGE_SECTION misc)
+  set(CPACK_COMPONENTS_ALL plc)
+  set(CPACK_DEB_COMPONENT_INSTALL OFF)
+  set(CPACK_SET_DESTDIR ON)
+  set(CPACK_PACKAGING_INSTALL_PREFIX ${CMAKE_INSTALL_PREFIX})
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/debian/conffiles
+    "${CMAKE_INSTALL_FULL_SYSCONFDIR}/tt-steering/steering.conf\n${CMAKE_INSTALL_FULL_SYSCONFDIR}/tt-steering/path.csv\n")
+  set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA ${CMAKE_CURRENT_BINARY_DIR}/debian/conffiles)
+  include(CPack)
+endif()

@@ -12,7 +12,16 @@ add_test(NAME board.linux.install_staging
           -DBINDIR=${CMAKE_INSTALL_FULL_BINDIR} -DSYSCONFDIR=${CMAKE_INSTALL_FULL_SYSCONFDIR}
           -DPREFIX=${CMAKE_INSTALL_PREFIX} "-DEMULATOR=${CMAKE_CROSSCOMPILING_EMULATOR}"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/check_install.cmake)
-set_tests_properties(board.linux.install_staging PROPERTIES LABELS "unit;install")
+set_tests_properties(board.linux.install_staging PROPERTIES LABELS "unit;install" TIMEOUT 180)
+
+# The Debian package of the PLC (aarch64 build only, where CPack is configured).
+if(TT_TARGET STREQUAL "aarch64-linux")
+  add_test(NAME board.linux.deb_package
+    COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/deb
+            -DBINDIR=${CMAKE_INSTALL_FULL_BINDIR} -DSYSCONFDIR=${CMAKE_INSTALL_FULL_SYSCONFDIR}
+            -DPREFIX=${CMAKE_INSTALL_PREFIX} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_deb.cmake)
+  set_tests_properties(board.linux.deb_package PROPERTIES LABELS "unit;install" TIMEOUT 180)
+endif()
 
 # UBSan's vptr check needs RTTI for the polymorphic HAL classes, which the control-path
 # libraries are built without (-fno-rtti): disable just that check under the sanitizers.

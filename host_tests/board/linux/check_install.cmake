@@ -6,8 +6,8 @@ execute_process(COMMAND ${CMAKE_COMMAND} -E env DESTDIR=${STAGE}
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "install failed (${rc}): ${out} ${err}")
 endif()
-foreach(f ${BINDIR}/tt_io_monitor ${PREFIX}/lib/systemd/system/tt-steering.service
-          ${SYSCONFDIR}/tt-steering/steering.conf)
+foreach(f ${BINDIR}/tt_io_monitor ${BINDIR}/tt_steering ${PREFIX}/lib/systemd/system/tt-steering.service
+          ${SYSCONFDIR}/tt-steering/steering.conf ${SYSCONFDIR}/tt-steering/path.csv)
   if(NOT EXISTS ${STAGE}${f})
     message(FATAL_ERROR "missing in staging root: ${f}")
   endif()
@@ -29,5 +29,23 @@ execute_process(COMMAND ${EMULATOR} ${STAGE}${BINDIR}/tt_io_monitor --check-conf
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "installed config rejected (${rc}): ${out} ${err}")
+endif()
+# Smoke test of the installed controller: it reads the installed configuration, finds the
+# devices absent (no CAN, no UART, no IIO here), says so and exits with 3, never crashes; a
+# missing configuration gives 2, bad arguments 1.
+execute_process(COMMAND ${EMULATOR} ${STAGE}${BINDIR}/tt_steering --config ${STAGE}${SYSCONFDIR}/tt-steering/steering.conf
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 60)
+if(NOT rc EQUAL 3 OR NOT err MATCHES "board: config [^\n]*steering.conf ok" OR NOT err MATCHES "tt_steering: cannot start: a device could not be opened")
+  message(FATAL_ERROR "tt_steering without devices: expected exit 3 and a clear message, got ${rc}: ${out} ${err}")
+endif()
+execute_process(COMMAND ${EMULATOR} ${STAGE}${BINDIR}/tt_steering --config ${STAGE}/nonexistent.conf
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 60)
+if(NOT rc EQUAL 2 OR NOT err MATCHES "configuration rejected")
+  message(FATAL_ERROR "tt_steering without a configuration: expected exit 2, got ${rc}: ${err}")
+endif()
+execute_process(COMMAND ${EMULATOR} ${STAGE}${BINDIR}/tt_steering --bogus
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 60)
+if(NOT rc EQUAL 1 OR NOT err MATCHES "usage")
+  message(FATAL_ERROR "tt_steering with bad arguments: expected exit 1, got ${rc}: ${err}")
 endif()
 message(STATUS "staging root ok: ${STAGE}")

@@ -37,6 +37,41 @@ void perf_line(const char* kind, const char* name, const tt::perf::Stats& s) noe
   sh::write_uint(s.max);
 }
 
+/// The flight recorder's export (FlightRecorder::export_to() layout) as "R <hex>" lines, streamed
+/// record by record so no export buffer is needed; tools/field_run `audit --pil` rebuilds the
+/// binary and audits it like a vehicle log.
+void export_recorder(const tt::fw::FlightRecorder& rec) noexcept {
+  std::uint8_t buf[tt::fw::kPackedRecordSize > tt::fw::kRecorderHeaderSize ? tt::fw::kPackedRecordSize
+                                                                            : tt::fw::kRecorderHeaderSize]{};
+  std::size_t o = 0U;
+  buf[o++] = 'T';
+  buf[o++] = 'T';
+  buf[o++] = 'F';
+  buf[o++] = 'R';
+  o += tt::fw::detail::put_le<std::uint16_t>(&buf[o], tt::fw::kRecordVersion);
+  o += tt::fw::detail::put_le<std::uint16_t>(&buf[o], static_cast<std::uint16_t>(tt::fw::kRecordFieldCount));
+  o += tt::fw::detail::put_le<std::uint32_t>(&buf[o], static_cast<std::uint32_t>(tt::fw::kPackedRecordSize));
+  o += tt::fw::detail::put_le<std::uint32_t>(&buf[o], static_cast<std::uint32_t>(rec.size()));
+  o += tt::fw::detail::put_le<std::uint32_t>(&buf[o], rec.dropped());
+  static char line[2U * sizeof buf + 4U];
+  constexpr char kHex[] = "0123456789abcdef";
+  const std::size_t records = rec.size();
+  for (std::size_t i = 0U; i <= records; ++i) {
+    if (i > 0U) {
+      o = tt::fw::encode_record(rec.at(i - 1U), &buf[0]);
+    }
+    std::size_t n = 0U;
+    line[n++] = 'R';
+    line[n++] = ' ';
+    for (std::size_t j = 0U; j < o; ++j) {
+      line[n++] = kHex[buf[j] >> 4U];
+      line[n++] = kHex[buf[j] & 0xFU];
+    }
+    line[n] = '\0';
+    sh::write_line(line);
+  }
+}
+
 }  // namespace
 
 extern "C" int tt_image_main() {
@@ -94,6 +129,7 @@ extern "C" int tt_image_main() {
   sh::write(" ");
   sh::write_uint(d.max);
   sh::write_line("");
+  export_recorder(g_app.recorder());
   sh::write("SUMMARY slips ");
   sh::write_uint(g_app.telemetry().slips_total);
   sh::write(" fallbacks ");

@@ -6,3 +6,7 @@ target_compile_definitions(test_tools_field_run_closed_loop PRIVATE TT_SCENARIO_
 if(TARGET tt::firmware AND EXISTS ${PROJECT_SOURCE_DIR}/firmware/include/firmware/recorder.hpp)
   tt_add_gtest(test_tools_field_run_audit SOURCES audit_test.cpp LIBS tt::field_run tt::firmware)
 endif()
+# The processor-in-the-loop audit (field_run audit --pil) on a synthetic m7_fw_app log.
+if(TARGET tt::firmware AND EXISTS ${PROJECT_SOURCE_DIR}/firmware/include/firmware/recorder.hpp)
+  tt_add_gtest(test_tools_field_run_pil_audit SOURCES pil_audit_test.cpp LIBS tt::field_run tt::firmware)
+endif()

@@ -136,11 +136,26 @@ int main(int argc, char** argv) {
   audit->add_option("--clock-hz", clock_hz, "cycle-counter frequency of the board that wrote the log "
                                             "(Linux board 1e9, mps2 SysTick 25e6)")
       ->capture_default_str();
+  bool pil = false;
+  field_run::PilTarget pil_target{};
+  audit->add_flag("--pil", pil, "the log is a processor-in-the-loop text log (m7_fw_app over semihosting, e.g. "
+                                "build/cortex-m7/audit/pil-m7.log): per-task instructions, estimated WCET on "
+                                "--target-mhz over the CPI band, schedulability margin, and its recorder export");
+  audit->add_option("--target-name", pil_target.name, "real target named in the PIL audit")->capture_default_str();
+  audit->add_option("--target-mhz", pil_target.mhz, "its core clock [MHz]")->capture_default_str();
+  audit->add_option("--cpi-min", pil_target.cpi_min, "cycles per instruction, best case")->capture_default_str();
+  audit->add_option("--cpi-max", pil_target.cpi_max, "cycles per instruction, worst case")->capture_default_str();
 
   CLI11_PARSE(app, argc, argv);
 
   if (audit->parsed()) {
     try {
+      if (pil) {
+        const auto bytes = field_run::read_binary(log_path);
+        const auto log = field_run::parse_pil_log(std::string(bytes.begin(), bytes.end()));
+        std::cout << field_run::pil_markdown(log, pil_target, log_path);
+        return 0;
+      }
       const auto a = field_run::audit_log(field_run::read_binary(log_path), clock_hz);
       std::cout << field_run::audit_markdown(a, log_path);
       return 0;

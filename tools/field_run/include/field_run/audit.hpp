@@ -29,4 +29,41 @@ struct LogAudit {
 /// The audit as a Markdown table in the form of the paper's Table I.
 [[nodiscard]] std::string audit_markdown(const LogAudit& a, const std::string& title);
 
+/// Processor-in-the-loop log (the text m7_fw_app prints over semihosting): the firmware's own
+/// per-task and per-phase counters ("PERF" lines, in cycle-clock ticks) and the flight-recorder
+/// export as hex ("R" lines).
+struct PilTask {
+  std::string name;
+  std::uint32_t divider = 1U;
+  std::uint64_t runs = 0U;
+  double mean_ticks = 0.0, max_ticks = 0.0;
+  double budget_us = 0.0;
+  std::uint64_t slips = 0U;
+};
+struct PilLog {
+  double clock_hz = 0.0;                ///< the log's cycle clock (mps2 SysTick: 25 MHz)
+  double instructions_per_tick = 0.0;   ///< under -icount shift=0: 40
+  std::vector<PilTask> tasks;           ///< steady state (after engage)
+  std::vector<PilTask> phases;          ///< solver phases (whole run; divider unused)
+  double worst_frame_ticks = 0.0;       ///< worst 10 ms frame after engage
+  double startup_worst_frame_ticks = 0.0;
+  std::vector<std::uint8_t> recorder;   ///< FlightRecorder::export_to() bytes (empty if absent)
+};
+
+/// Parse a PIL log (throws std::runtime_error if it has no PERF lines or a malformed R line).
+[[nodiscard]] PilLog parse_pil_log(const std::string& text);
+
+/// A named real target for the instruction counts: clock and a CPI band (QEMU counts
+/// instructions, not cycles).
+struct PilTarget {
+  std::string name = "NXP i.MX RT1062 (Cortex-M7, 600 MHz)";
+  double mhz = 600.0;
+  double cpi_min = 1.0;
+  double cpi_max = 2.0;
+};
+
+/// Instructions per task and phase, estimated worst-case times at the target's clock over the
+/// CPI band, utilisation and the schedulability margin of the 10 ms frame (Markdown).
+[[nodiscard]] std::string pil_markdown(const PilLog& log, const PilTarget& target, const std::string& title);
+
 }  // namespace tt::field_run
