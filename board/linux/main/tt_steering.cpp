@@ -48,7 +48,7 @@ namespace fw = tt::fw;
 namespace can = tt::drivers::can;
 namespace fx = tt::fx;
 
-volatile std::sig_atomic_t g_stop = 0;
+volatile std::sig_atomic_t g_stop = 0;  // MISRA-DEV DEV-21.10.3-01 SIGTERM/SIGINT end the loop
 extern "C" void on_signal(int) { g_stop = 1; }
 
 LinuxBoard g_board;
@@ -182,8 +182,8 @@ int main(int argc, char** argv) {
     say("firmware initialisation failed: ", fw::to_string(st));
     return 4;
   }
-  static_cast<void>(std::signal(SIGTERM, &on_signal));
-  static_cast<void>(std::signal(SIGINT, &on_signal));
+  static_cast<void>(std::signal(SIGTERM, &on_signal));  // MISRA-DEV DEV-21.10.3-01
+  static_cast<void>(std::signal(SIGINT, &on_signal));   // MISRA-DEV DEV-21.10.3-01
   say("running (100 Hz)");
   return run(max_ticks);
 }

@@ -7,7 +7,7 @@
 // Test-only: the deployable images use the target libm unchanged.
 #include <cmath>
 
-extern "C" {
+extern "C" {  // MISRA-DEV DEV-5.10.1-01 linker --wrap names (reserved identifiers), test images only
 float __wrap_sinf(float x);
 float __wrap_cosf(float x);
 void __wrap_sincosf(float x, float* s, float* c);
