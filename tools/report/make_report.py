@@ -315,6 +315,39 @@ def timing_table(r):
     return "\n".join(lines)
 
 
+def schedulability_section(main, report_dir):
+    """Schedulability margin per target: the host from this run's controller tick (wall time, a
+    non-real-time shared machine), the Cortex-M7 from `pil-audit.md` in the report folder when it
+    is there (`field_run audit --pil build/cortex-m7/audit/pil-m7.log > <report>/pil-audit.md`)."""
+    t = main["m"]["harness"]["tick"]
+    budget = t["budget_us"] if t["budget_us"] > 0 else 10000.0
+    lines = ["| target | how | worst 10 ms frame | margin | from mean |", "| --- | --- | --- | --- | --- |",
+             f"| host ({main['m']['machine']['cpu']}) | wall clock of this run, includes preemption "
+             f"(no real-time kernel) | {t['max_us'] / 1000:.3f} ms | {100 * (1 - t['max_us'] / budget):.1f} % | "
+             f"{100 * (1 - t['mean_us'] / budget):.1f} % |"]
+    path = os.path.join(report_dir, "pil-audit.md")
+    pil = None
+    if os.path.exists(path):
+        with open(path) as f:
+            pil = f.read()
+        import re
+        m = re.search(r"Worst 10 ms frame after engage: (\d+) instructions = ([\d.]+)\.\.([\d.]+) ms, "
+                      r"\*\*schedulability margin ([\d.]+)\.\.([\d.]+) %", pil)
+        tgt = re.search(r"times on \*\*([^*]+)\*\* assume ([\d.]+)\.\.([\d.]+) cycles", pil)
+        if not m or not tgt:
+            raise ReportError(f"{path}: not a `field_run audit --pil` output")
+        lines.append(f"| {tgt.group(1)} | PIL instruction count x {tgt.group(2)}..{tgt.group(3)} cycles/instruction "
+                     f"| {m.group(2)}..{m.group(3)} ms ({m.group(1)} instructions) | {m.group(4)}..{m.group(5)} % | - |")
+    else:
+        lines += ["", "No `pil-audit.md` in the report folder: run the cortex-m7 tests and "
+                  "`field_run audit --pil build/cortex-m7/audit/pil-m7.log > <report>/pil-audit.md` for the "
+                  "Cortex-M7 row."]
+    out = "\n".join(lines)
+    if pil:
+        out += "\n\n" + pil.replace("\n## ", "\n### ").replace("## Processor", "### Processor", 1)
+    return out
+
+
 def md_to_html(md):
     """Enough Markdown for this report: headings, tables, lists, paragraphs, images, bold."""
     out, table, para = [], [], []
@@ -413,6 +446,7 @@ def build(report_dir):
     for k, r in runs:
         if r is not main:
             md += [f"### Timing audit, {LABEL.get(k, k)}", "", timing_table(r), ""]
+    md += ["## Schedulability per target", "", schedulability_section(main, report_dir), ""]
     text = "\n".join(md)
     md_text = text
     html_text = text
