@@ -88,6 +88,9 @@ InitStatus App::init_common(const AppConfig& cfg, const perf::CycleClock& clock)
   last_gnss_us_ = 0U;
   gnss_seen_ = false;
   rtk_fixed_ = false;
+  gate_anchored_ = false;
+  gate_t_us_ = 0U;
+  gate_xt_ = gate_yt_ = gate_xi_ = gate_yi_ = 0.0F;
   ref_ = SteeringRefMsg{};
   delay_pending_seq_ = 0U;
   for (std::uint32_t& b : slip_window_) {
@@ -109,6 +112,13 @@ InitStatus App::init_common(const AppConfig& cfg, const perf::CycleClock& clock)
       !(cfg.guidance.cruise_speed_mps <= cfg.est_ctrl.v_max_mps) || !(cfg.guidance.degraded_speed_mps >= 0.0F) ||
       !finite(cfg.guidance.lookahead_m) || !(cfg.guidance.min_speed_mps > 0.0F) || cfg.est_ctrl.max_hold_cycles == 0U ||
       cfg.est_ctrl.max_hold_cycles >= static_cast<std::uint32_t>(kN) || cfg.gnss_phase_ticks >= kHyperPeriodTicks) {
+    return InitStatus::kBadConfig;
+  }
+  const SensorLimits& sl = cfg.sensors;
+  if (!(sl.gnss_sigma_m >= 0.0F) || !(sl.gnss_sigma_m < 10.0F) || !(sl.gnss_gate_sigmas > 0.0F) ||
+      !(sl.gnss_gate_sigmas < 100.0F) || !(sl.gnss_gate_speed_factor >= 1.0F) || !(sl.gnss_gate_speed_factor < 10.0F) ||
+      !(sl.gnss_gate_speed_margin_mps >= 0.0F) || !(sl.gnss_gate_speed_margin_mps < 10.0F) ||
+      sl.gnss_gate_anchor_us == 0U) {
     return InitStatus::kBadConfig;
   }
   constexpr double kDt = 1.0 / static_cast<double>(kBaseTickHz);
@@ -215,6 +225,12 @@ void App::task_sense(App& a, std::uint64_t now_us) noexcept {
       g.tractor_valid = false;
       g.trailer_valid = false;
     }
+    if (g.tractor_valid && g.trailer_valid && g.quality != FixQuality::kNone &&
+        !a.gnss_gate(g, sp.speed_valid ? sp.v_mps : L.v_max_mps)) {
+      ++a.tel_.sensor_faults.gnss_glitch;
+      g.tractor_valid = false;
+      g.trailer_valid = false;
+    }
     if (g.tractor_valid && g.trailer_valid && g.quality != FixQuality::kNone) {
       a.last_gnss_us_ = g.t_us;
       a.gnss_seen_ = true;
@@ -223,6 +239,34 @@ void App::task_sense(App& a, std::uint64_t now_us) noexcept {
     a.snap_.gnss = g;
   }
   a.sensor_faults_ = f;
+}
+
+bool App::gnss_gate(const GnssSample& g, Real v_mps) noexcept {
+  const SensorLimits& L = cfg_.sensors;
+  if (gate_anchored_ && g.t_us >= gate_t_us_ && g.t_us - gate_t_us_ <= L.gnss_gate_anchor_us) {
+    const Real dt = static_cast<Real>(g.t_us - gate_t_us_) * 1.0e-6F;
+    const Real travel = (abs_r(v_mps) * L.gnss_gate_speed_factor + L.gnss_gate_speed_margin_mps) * dt;
+    // Both position differences carry the noise of two fixes: sqrt(2) sigma per axis.
+    constexpr Real kSqrt2 = 1.41421356F;
+    const Real limit = travel + L.gnss_gate_sigmas * kSqrt2 * L.gnss_sigma_m;
+    const Real dxt = g.x_t_m - gate_xt_;
+    const Real dyt = g.y_t_m - gate_yt_;
+    const Real dxi = g.x_i_m - gate_xi_;
+    const Real dyi = g.y_i_m - gate_yi_;
+    const Real lim2 = limit * limit;
+    if (dxt * dxt + dyt * dyt > lim2 || dxi * dxi + dyi * dyi > lim2) {
+      return false;
+    }
+  } else if (gate_anchored_) {
+    ++tel_.sensor_faults.gnss_reanchor;
+  }
+  gate_anchored_ = true;
+  gate_t_us_ = g.t_us;
+  gate_xt_ = g.x_t_m;
+  gate_yt_ = g.y_t_m;
+  gate_xi_ = g.x_i_m;
+  gate_yi_ = g.y_i_m;
+  return true;
 }
 
 void App::task_supervise(App& a, std::uint64_t now_us) noexcept {

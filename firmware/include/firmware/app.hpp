@@ -73,6 +73,8 @@ struct SensorFaultCounters {
   std::uint32_t hitch = 0U;
   std::uint32_t speed = 0U;
   std::uint32_t gnss = 0U;
+  std::uint32_t gnss_glitch = 0U;   ///< fixes rejected by the glitch gate (position jump)
+  std::uint32_t gnss_reanchor = 0U; ///< glitch-gate re-anchors after gnss_gate_anchor_us without an accepted fix
 };
 
 /// Everything a status display or the simulator reads.
@@ -156,6 +158,8 @@ class App {
     return sup_.mode() == Mode::kEngaged || sup_.mode() == Mode::kDegraded;
   }
   void on_mode_change(Mode from, Mode to) noexcept;
+  /// Glitch gate of a fix with both antennas valid: true = plausible (gate updated).
+  [[nodiscard]] bool gnss_gate(const GnssSample& g, Real v_mps) noexcept;
   [[nodiscard]] std::uint64_t now_within_frame_us(std::uint64_t now_us) const noexcept;
 
   AppConfig cfg_{};
@@ -179,6 +183,9 @@ class App {
   std::uint64_t last_gnss_us_ = 0U;
   bool gnss_seen_ = false;
   bool rtk_fixed_ = false;
+  bool gate_anchored_ = false;       ///< glitch gate has an accepted fix to compare with
+  std::uint64_t gate_t_us_ = 0U;     ///< time of the gate's accepted fix
+  Real gate_xt_ = 0.0F, gate_yt_ = 0.0F, gate_xi_ = 0.0F, gate_yi_ = 0.0F;
   bool init_ok_ = false;
   SteeringRefMsg ref_{};             ///< reference the loops track
   std::uint32_t delay_pending_seq_ = 0U;

@@ -24,6 +24,16 @@ struct SensorLimits {
   Real v_max_mps = 5.0F;
   Real pos_abs_max_m = 5000.0F;       ///< local frame extent
   std::uint64_t sample_stale_us = 50000U;  ///< 100 Hz sensor older than this = invalid
+  /// GNSS glitch gate (sense task): a fix whose antenna moved further from the last accepted
+  /// fix than the vehicle can travel in the elapsed time (|v| * gate_speed_factor +
+  /// gate_speed_margin_mps) plus gate_sigmas standard deviations of the receiver's position
+  /// noise is rejected and counted (SensorFaultCounters::gnss_glitch). When no fix has been
+  /// accepted for gate_anchor_us the next plausible-format fix re-anchors the gate (counted).
+  Real gnss_sigma_m = 0.02F;               ///< receiver position noise, 1 sigma per axis (RTK fixed)
+  Real gnss_gate_sigmas = 5.0F;
+  Real gnss_gate_speed_factor = 1.25F;
+  Real gnss_gate_speed_margin_mps = 0.2F;
+  std::uint64_t gnss_gate_anchor_us = 2000000U;  ///< > SupervisorConfig::gps_stale_stop_us
 };
 
 /// The 100 Hz loops (paper IV-A: PI on each steering actuator, PID cascade on speed).

@@ -1,1 +1,2 @@
 tt_add_gtest(test_fw_adapters SOURCES driver_adapters_test.cpp LIBS tt::firmware)
+tt_add_gtest(test_fw_can_link SOURCES can_link_test.cpp LIBS tt::firmware tt::board_sim)

@@ -155,3 +155,79 @@ TEST(App, OverrunsAreCountedWarnedAndDegradeThenStop) {
 }
 
 }  // namespace
+
+namespace {
+/// Run n ticks with the vehicle standing at (x, y); GNSS every 200 ms.
+void run_at(Rig& r, int n, tt::fw::Real x, tt::fw::Real y, tt::fw::OperatorInputs op = {}) {
+  for (int i = 0; i < n; ++i) {
+    r.in = healthy_inputs(r.now, x, y);
+    if (i == 0) {
+      r.in.op = op;
+    }
+    ManualClock::ticks() += 50U;
+    g_app.tick(r.now, r.in, r.out);
+    r.now += 10000U;
+  }
+}
+}  // namespace
+
+TEST(App, GnssGlitchGateRejectsAJumpAndCountsIt) {
+  Rig r;
+  ASSERT_EQ(r.init(), tt::fw::InitStatus::kOk);
+  run_at(r, 20 * 13, 0.0F, 0.0F);
+  run_at(r, 5, 0.0F, 0.0F, tt::fw::OperatorInputs{true, false, false, false});
+  ASSERT_EQ(g_app.mode(), Mode::kEngaged);
+  const auto glitches0 = g_app.telemetry().sensor_faults.gnss_glitch;
+  EXPECT_EQ(glitches0, 0U);
+  // Standing still (v = 0): the gate is 0.2 m/s * dt + 5 * sqrt(2) * 2 cm = 0.18 m over 200 ms.
+  // One fix 1 m north: rejected and counted, the mode stays ENGAGED (one missed fix).
+  const std::uint64_t epoch = (r.now / 200000U + 1U) * 200000U;
+  run_at(r, static_cast<int>((epoch - r.now) / 10000U), 0.0F, 0.0F);
+  run_at(r, 20, 0.0F, 1.0F);
+  EXPECT_EQ(g_app.telemetry().sensor_faults.gnss_glitch, glitches0 + 1U);
+  run_at(r, 40, 0.0F, 0.0F);
+  EXPECT_EQ(g_app.telemetry().sensor_faults.gnss_glitch, glitches0 + 1U);
+  EXPECT_EQ(g_app.mode(), Mode::kEngaged);
+  // A small move within the gate (5 cm) is accepted.
+  run_at(r, 40, 0.0F, 0.05F);
+  EXPECT_EQ(g_app.telemetry().sensor_faults.gnss_glitch, glitches0 + 1U);
+  // A persistent jump: every fix rejected -> GPS stale -> DEGRADED, then SAFE_STOP (latched)
+  // at gps_stale_stop_us; the gate re-anchors only after gnss_gate_anchor_us.
+  run_at(r, 170, 0.0F, 3.0F);
+  EXPECT_EQ(g_app.mode(), Mode::kSafeStop);
+  EXPECT_NE(g_app.supervisor().latched_faults() & tt::fw::kFaultGpsStale, 0U);
+  EXPECT_GE(g_app.telemetry().sensor_faults.gnss_glitch, glitches0 + 6U);
+  EXPECT_EQ(g_app.telemetry().sensor_faults.gnss_reanchor, 0U);
+  run_at(r, 100, 0.0F, 3.0F);
+  EXPECT_EQ(g_app.telemetry().sensor_faults.gnss_reanchor, 1U);
+  EXPECT_EQ(g_app.mode(), Mode::kSafeStop);  // latched: the operator must reset
+}
+
+TEST(App, GnssGateAllowsTheDistanceTheVehicleCanTravel) {
+  Rig r;
+  ASSERT_EQ(r.init(), tt::fw::InitStatus::kOk);
+  // 2 m/s measured: 0.2 s * (2 * 1.25 + 0.2) m/s + 0.14 m = 0.68 m per fix is plausible.
+  tt::fw::Real y = 0.0F;
+  for (int k = 0; k < 30; ++k) {
+    for (int i = 0; i < 20; ++i) {
+      r.in = healthy_inputs(r.now, 0.0F, y);
+      r.in.speed.v_mps = 2.0F;
+      ManualClock::ticks() += 50U;
+      g_app.tick(r.now, r.in, r.out);
+      r.now += 10000U;
+    }
+    y += 0.6F;
+  }
+  EXPECT_EQ(g_app.telemetry().sensor_faults.gnss_glitch, 0U);
+  EXPECT_TRUE(g_app.telemetry().ready);
+}
+
+TEST(App, RejectsABadGlitchGate) {
+  Rig r;
+  tt::fw::AppConfig cfg = tt::fw::default_config();
+  cfg.sensors.gnss_gate_sigmas = 0.0F;
+  EXPECT_EQ(r.init(cfg), tt::fw::InitStatus::kBadConfig);
+  cfg = tt::fw::default_config();
+  cfg.sensors.gnss_gate_speed_factor = 0.5F;
+  EXPECT_EQ(r.init(cfg), tt::fw::InitStatus::kBadConfig);
+}

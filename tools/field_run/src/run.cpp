@@ -93,6 +93,7 @@ RunResult run(const scenario::Scenario& sc, ControllerUnderTest& ctl, const RunO
           plant.set_extra_steer_offset(f.tractor, active ? f.offset : 0.0);
           break;
         case scenario::Fault::Type::GpsBurst: break;  // in the dropout schedule
+        default: break;  // applied at the firmware's boundaries by the firmware adapter
       }
     }
     const plant::SensorFrame sens = plant.take_sensors();

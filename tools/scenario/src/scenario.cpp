@@ -334,6 +334,16 @@ Scenario build(const toml::table& root, const std::string& origin) {
   sc.controller.look_ahead = ctl.number("look_ahead", sc.controller.look_ahead, 0.0, 20.0);
   sc.controller.trailer_sign = ctl.text("trailer_sign", sc.controller.trailer_sign, {"printed", "derived"});
   sc.controller.tuning = ctl.text("tuning", sc.controller.tuning, {"fw", "ctl"});
+  if (const toml::node* n = ctl.get("can_bus"); n != nullptr) {
+    if (!n->is_boolean()) {
+      ctl.fail("can_bus", "expected true or false");
+    }
+    sc.controller.can_bus = n->as_boolean()->get();
+  }
+  sc.controller.operator_model = ctl.text("operator", sc.controller.operator_model, {"once", "auto"});
+  sc.controller.operator_reset_s = ctl.number("operator_reset_s", sc.controller.operator_reset_s, 0.0, 3600.0);
+  sc.controller.operator_reengage_s =
+      ctl.number("operator_reengage_s", sc.controller.operator_reengage_s, 0.0, 3600.0);
   ctl.finish();
 
   Section act = top.sub("actuator");
@@ -416,13 +426,20 @@ Scenario build(const toml::table& root, const std::string& origin) {
 
   for (Section f : top.list("fault")) {
     Fault ft{};
-    const std::string type =
-        f.text("type", "", {"gps_burst", "gps_outage", "steer_sensor_stuck", "steer_sensor_offset"});
+    std::vector<std::string> names;
+    for (int i = 0; i <= static_cast<int>(Fault::Type::TaskOverrun); ++i) {
+      names.emplace_back(to_string(static_cast<Fault::Type>(i)));
+    }
+    const std::string type = f.text("type", "", names);
     if (type.empty()) {
       f.fail("type", "is required");
     }
-    if (type == "gps_burst") {
-      ft.type = Fault::Type::GpsBurst;
+    for (int i = 0; i <= static_cast<int>(Fault::Type::TaskOverrun); ++i) {
+      if (type == names[static_cast<std::size_t>(i)]) {
+        ft.type = static_cast<Fault::Type>(i);
+      }
+    }
+    if (ft.type == Fault::Type::GpsBurst) {
       ft.epoch = static_cast<std::uint32_t>(f.integer("epoch", -1, 0, 100000000));
       ft.length = static_cast<std::uint32_t>(f.integer("length", 0, 1, 100000));
       if (f.get("epoch") == nullptr) {
@@ -432,16 +449,30 @@ Scenario build(const toml::table& root, const std::string& origin) {
         f.fail("length", "is required for gps_burst");
       }
     } else {
-      ft.type = type == "gps_outage"           ? Fault::Type::GpsOutage
-                : type == "steer_sensor_stuck" ? Fault::Type::SteerSensorStuck
-                                               : Fault::Type::SteerSensorOffset;
       ft.start = f.number("start", 0.0, 0.0, 1.0e6);
       ft.duration = f.positive("duration", 1.0e9, 1.0e9);
-      if (ft.type != Fault::Type::GpsOutage) {
-        ft.tractor = f.text("actuator", "tractor", {"tractor", "trailer"}) == "tractor";
-      }
-      if (ft.type == Fault::Type::SteerSensorOffset) {
-        ft.offset = f.number("offset_deg", 0.0, -20.0, 20.0) * kDeg;
+      switch (ft.type) {
+        case Fault::Type::SteerSensorStuck:
+        case Fault::Type::SteerSensorOffset:
+          ft.tractor = f.text("actuator", "tractor", {"tractor", "trailer"}) == "tractor";
+          if (ft.type == Fault::Type::SteerSensorOffset) {
+            ft.offset = f.number("offset_deg", 0.0, -20.0, 20.0) * kDeg;
+          }
+          break;
+        case Fault::Type::GpsQuality: ft.what = f.text("quality", "float", {"float", "single"}); break;
+        case Fault::Type::GpsJump: ft.offset = f.number("offset_m", 1.0, -1000.0, 1000.0); break;
+        case Fault::Type::UartGarbage:
+          ft.bytes = static_cast<std::uint32_t>(f.integer("bytes", 16, 1, 4096));
+          break;
+        case Fault::Type::SensorOpen:
+        case Fault::Type::SensorShort: ft.what = f.text("sensor", "steer", {"steer", "joint", "hitch"}); break;
+        case Fault::Type::MeasNonFinite:
+          ft.what = f.text("signal", "steer", {"steer", "speed", "gnss"});
+          ft.inf = f.text("value", "nan", {"nan", "inf"}) == "inf";
+          break;
+        case Fault::Type::SolverNoConverge: ft.what = f.text("solver", "nmpc", {"nmpc", "mhe"}); break;
+        case Fault::Type::TaskOverrun: ft.overrun = f.positive("overrun_ms", 15.0, 1000.0) * 1e-3; break;
+        default: break;
       }
     }
     f.finish();
@@ -458,6 +489,31 @@ Scenario build(const toml::table& root, const std::string& origin) {
 }
 
 }  // namespace
+
+const char* to_string(Fault::Type t) {
+  switch (t) {
+    case Fault::Type::GpsBurst: return "gps_burst";
+    case Fault::Type::GpsOutage: return "gps_outage";
+    case Fault::Type::SteerSensorStuck: return "steer_sensor_stuck";
+    case Fault::Type::SteerSensorOffset: return "steer_sensor_offset";
+    case Fault::Type::GpsQuality: return "gps_quality";
+    case Fault::Type::GpsJump: return "gps_jump";
+    case Fault::Type::GpsFrozen: return "gps_frozen";
+    case Fault::Type::UartGarbage: return "uart_garbage";
+    case Fault::Type::UartTruncated: return "uart_truncated";
+    case Fault::Type::SensorOpen: return "sensor_open";
+    case Fault::Type::SensorShort: return "sensor_short";
+    case Fault::Type::CanTxFull: return "can_tx_full";
+    case Fault::Type::CanBusOff: return "can_bus_off";
+    case Fault::Type::CanInfoStop: return "can_info_stop";
+    case Fault::Type::CanForeignSource: return "can_foreign_source";
+    case Fault::Type::ValveDisengage: return "valve_disengage";
+    case Fault::Type::MeasNonFinite: return "meas_non_finite";
+    case Fault::Type::SolverNoConverge: return "solver_no_converge";
+    case Fault::Type::TaskOverrun: return "task_overrun";
+  }
+  return "?";
+}
 
 std::uint32_t Scenario::epochs() const {
   return static_cast<std::uint32_t>(std::floor(duration * plant.gps.rate_hz + 1e-9)) + 1U;

@@ -74,6 +74,8 @@ class GuidanceLink {
   [[nodiscard]] bool engaged() const noexcept { return state_ == GuidanceState::Engaged; }
   [[nodiscard]] bool info_fresh() const noexcept { return info_ok_; }
   [[nodiscard]] const isobus::MachineInfo& last_info() const noexcept { return info_; }
+  /// Receive time of the last accepted Machine Info (0 before the first one).
+  [[nodiscard]] std::uint64_t last_info_us() const noexcept { return last_info_us_; }
   [[nodiscard]] std::uint8_t latched_exit_reason() const noexcept { return latched_exit_reason_; }
   [[nodiscard]] DisengageCause last_cause() const noexcept { return last_cause_; }
   [[nodiscard]] const GuidanceCounters& counters() const noexcept { return counters_; }

@@ -17,16 +17,46 @@ class ScenarioError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// One scheduled fault. The first four act on the plant; the others act at the firmware's
+/// boundaries in the firmware adapter (UART bytes, ADC counts, CAN HAL, solver interfaces,
+/// sensor inputs) so the firmware's own code handles them (docs/rel.md).
 struct Fault {
-  enum class Type { GpsBurst, GpsOutage, SteerSensorStuck, SteerSensorOffset };
+  enum class Type {
+    GpsBurst,
+    GpsOutage,
+    SteerSensorStuck,
+    SteerSensorOffset,
+    GpsQuality,        ///< GGA quality downgraded (`quality` = "float" | "single")
+    GpsJump,           ///< reported positions shifted by `offset_m` (north)
+    GpsFrozen,         ///< the last sentence repeated unchanged (stale stream)
+    UartGarbage,       ///< `bytes` random bytes before every sentence
+    UartTruncated,     ///< every sentence cut after half its length
+    SensorOpen,        ///< ADC channel of `sensor` at the low rail (open circuit)
+    SensorShort,       ///< ADC channel of `sensor` at the high rail (short to supply)
+    CanTxFull,         ///< the CAN transmit queue stops draining (queue full)
+    CanBusOff,         ///< the CAN controller reports bus-off
+    CanInfoStop,       ///< the steering valve stops sending Guidance Machine Info
+    CanForeignSource,  ///< Machine Info frames from an unexpected source address
+    ValveDisengage,    ///< the valve disengages (operator override at the valve)
+    MeasNonFinite,     ///< `signal` ("steer", "speed", "gnss") reads `value` ("nan" | "inf")
+    SolverNoConverge,  ///< `solver` ("nmpc" | "mhe") reports its iteration cap reached
+    TaskOverrun,       ///< the 5 Hz feedback task takes `overrun_ms` longer
+  };
   Type type = Type::GpsBurst;
   std::uint32_t epoch = 0U;   ///< gps_burst: first dropped epoch
   std::uint32_t length = 0U;  ///< gps_burst: epochs dropped
   double start = 0.0;         ///< [s]
   double duration = 0.0;      ///< [s]
   bool tractor = true;        ///< steer faults: which actuator's sensor
-  double offset = 0.0;        ///< steer_sensor_offset [rad]
+  double offset = 0.0;        ///< steer_sensor_offset [rad], gps_jump [m]
+  std::string what;           ///< gps_quality: quality; sensor_*: sensor; meas_non_finite: signal;
+                              ///< solver_no_converge: solver
+  bool inf = false;           ///< meas_non_finite: Inf instead of NaN
+  std::uint32_t bytes = 0U;   ///< uart_garbage: bytes per sentence
+  double overrun = 0.0;       ///< task_overrun [s]
 };
+/// The scenario file's name of a fault type.
+[[nodiscard]] const char* to_string(Fault::Type t);
 
 struct ControllerChoice {
   std::string type = "baseline";   ///< "baseline" (tools' pure pursuit) or "firmware" (the App)
@@ -37,6 +67,15 @@ struct ControllerChoice {
   /// "ctl" = valve deadband compensation, delay compensation, tractor position weights x2, the
   /// trailer joint limited to +-0.1 rad and the steering trim.
   std::string tuning = "fw";
+  /// Firmware only: route the trailer-joint and pedal commands and the steering valve's
+  /// Guidance System Command / Machine Info through the drivers' CAN node, board/sim's CAN bus
+  /// and its valve and actuator nodes (false: the valve commands go straight to the plant).
+  bool can_bus = false;
+  /// Simulated operator: "once" engages once when ready; "auto" also resets a SAFE_STOP after
+  /// `operator_reset_s` and re-engages `operator_reengage_s` after reaching STANDBY when ready.
+  std::string operator_model = "once";
+  double operator_reset_s = 3.0;
+  double operator_reengage_s = 2.0;
 };
 
 struct Scenario {
