@@ -1,5 +1,7 @@
 #include "firmware/app.hpp"
 
+#include <array>
+
 namespace tt::fw {
 
 // The schedule. Order inside a frame = table order. Budgets: see docs/fw.md (measured).
@@ -90,7 +92,8 @@ InitStatus App::init_common(const AppConfig& cfg, const perf::CycleClock& clock)
   rtk_fixed_ = false;
   gate_anchored_ = false;
   gate_t_us_ = 0U;
-  gate_xt_ = gate_yt_ = gate_xi_ = gate_yi_ = 0.0F;
+  gate_t_ = GateTrack{};
+  gate_i_ = GateTrack{};
   ref_ = SteeringRefMsg{};
   delay_pending_seq_ = 0U;
   for (std::uint32_t& b : slip_window_) {
@@ -118,6 +121,7 @@ InitStatus App::init_common(const AppConfig& cfg, const perf::CycleClock& clock)
   if (!(sl.gnss_sigma_m >= 0.0F) || !(sl.gnss_sigma_m < 10.0F) || !(sl.gnss_gate_sigmas > 0.0F) ||
       !(sl.gnss_gate_sigmas < 100.0F) || !(sl.gnss_gate_speed_factor >= 1.0F) || !(sl.gnss_gate_speed_factor < 10.0F) ||
       !(sl.gnss_gate_speed_margin_mps >= 0.0F) || !(sl.gnss_gate_speed_margin_mps < 10.0F) ||
+      !(sl.gnss_gate_track_frac >= 0.0F) || !(sl.gnss_gate_track_frac < 10.0F) || !(sl.gnss_gate_heading_m > 0.0F) ||
       sl.gnss_gate_anchor_us == 0U) {
     return InitStatus::kBadConfig;
   }
@@ -241,31 +245,73 @@ void App::task_sense(App& a, std::uint64_t now_us) noexcept {
   a.sensor_faults_ = f;
 }
 
+namespace {
+Real sqrt_r(Real v) noexcept {
+  // Newton iterations for the square root (no libm dependence; v >= 0, bounded loop).
+  if (!(v > 0.0F)) {
+    return 0.0F;
+  }
+  Real r = v > 1.0F ? v : 1.0F;
+  for (int i = 0; i < 20; ++i) {
+    r = 0.5F * (r + v / r);
+  }
+  return r;
+}
+}  // namespace
+
 bool App::gnss_gate(const GnssSample& g, Real v_mps) noexcept {
   const SensorLimits& L = cfg_.sensors;
+  const std::array<Real, 2> xs{g.x_t_m, g.x_i_m};
+  const std::array<Real, 2> ys{g.y_t_m, g.y_i_m};
+  const std::array<GateTrack*, 2> tr{&gate_t_, &gate_i_};
   if (gate_anchored_ && g.t_us >= gate_t_us_ && g.t_us - gate_t_us_ <= L.gnss_gate_anchor_us) {
     const Real dt = static_cast<Real>(g.t_us - gate_t_us_) * 1.0e-6F;
-    const Real travel = (abs_r(v_mps) * L.gnss_gate_speed_factor + L.gnss_gate_speed_margin_mps) * dt;
-    // Both position differences carry the noise of two fixes: sqrt(2) sigma per axis.
+    // Both the fix and the anchor carry the receiver noise: sqrt(2) sigma per axis.
     constexpr Real kSqrt2 = 1.41421356F;
-    const Real limit = travel + L.gnss_gate_sigmas * kSqrt2 * L.gnss_sigma_m;
-    const Real dxt = g.x_t_m - gate_xt_;
-    const Real dyt = g.y_t_m - gate_yt_;
-    const Real dxi = g.x_i_m - gate_xi_;
-    const Real dyi = g.y_i_m - gate_yi_;
-    const Real lim2 = limit * limit;
-    if (dxt * dxt + dyt * dyt > lim2 || dxi * dxi + dyi * dyi > lim2) {
-      return false;
+    const Real noise = L.gnss_gate_sigmas * kSqrt2 * L.gnss_sigma_m;
+    for (std::size_t k = 0U; k < 2U; ++k) {
+      const GateTrack& t = *tr[k];
+      Real px = t.x;
+      Real py = t.y;
+      Real travel = (abs_r(v_mps) * L.gnss_gate_speed_factor + L.gnss_gate_speed_margin_mps) * dt;
+      if (t.dir_valid) {
+        px += t.ux * v_mps * dt;
+        py += t.uy * v_mps * dt;
+        travel = (abs_r(v_mps) * L.gnss_gate_track_frac + L.gnss_gate_speed_margin_mps) * dt;
+      }
+      const Real lim = noise + travel;
+      const Real dx = xs[k] - px;
+      const Real dy = ys[k] - py;
+      if (dx * dx + dy * dy > lim * lim) {
+        return false;
+      }
     }
   } else if (gate_anchored_) {
     ++tel_.sensor_faults.gnss_reanchor;
+    gate_t_.dir_valid = false;
+    gate_i_.dir_valid = false;
+  }
+  for (std::size_t k = 0U; k < 2U; ++k) {
+    GateTrack& t = *tr[k];
+    if (!gate_anchored_) {
+      t.ref_x = xs[k];
+      t.ref_y = ys[k];
+    }
+    t.x = xs[k];
+    t.y = ys[k];
+    const Real hx = t.x - t.ref_x;
+    const Real hy = t.y - t.ref_y;
+    const Real d = sqrt_r(hx * hx + hy * hy);
+    if (d >= L.gnss_gate_heading_m) {
+      t.ux = hx / d;
+      t.uy = hy / d;
+      t.dir_valid = true;
+      t.ref_x = t.x;
+      t.ref_y = t.y;
+    }
   }
   gate_anchored_ = true;
   gate_t_us_ = g.t_us;
-  gate_xt_ = g.x_t_m;
-  gate_yt_ = g.y_t_m;
-  gate_xi_ = g.x_i_m;
-  gate_yi_ = g.y_i_m;
   return true;
 }
 

@@ -4,7 +4,7 @@ find_package(fmt REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 
-set(_fr_src src/run.cpp src/baseline.cpp src/output.cpp src/audit_common.cpp)
+set(_fr_src src/run.cpp src/baseline.cpp src/output.cpp src/audit_common.cpp src/reliability.cpp)
 if(EXISTS ${PROJECT_SOURCE_DIR}/firmware/include/firmware/app.hpp AND TARGET tt::firmware AND TARGET tt::board_sim)
   list(APPEND _fr_src src/firmware_adapter.cpp src/audit_firmware.cpp)
   set(_fr_fw tt::firmware tt::board tt::board_sim)

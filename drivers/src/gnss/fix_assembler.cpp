@@ -67,6 +67,11 @@ ApplyResult FixAssembler::apply(const Message& m, std::uint64_t now_us) noexcept
   const GnssFix& f = m.fix;
   switch (m.kind) {
     case MessageKind::kGga: {
+      if (same_utc(f) && fix_.source == Source::kNmeaGga) {
+        // The same epoch's GGA again: a frozen / repeating stream, not a new fix.
+        repeats_ = repeats_ == 0xFFFFFFFFU ? repeats_ : repeats_ + 1U;
+        return ApplyResult::kIgnored;
+      }
       GnssFix n = f;
       if (pending_gst_ && gst_.time.utc_valid && f.time.utc_valid &&
           gst_.time.utc_ms_of_day == f.time.utc_ms_of_day) {
@@ -89,6 +94,10 @@ ApplyResult FixAssembler::apply(const Message& m, std::uint64_t now_us) noexcept
       return publish(n, now_us);
     }
     case MessageKind::kRmc:
+      if (same_utc(f) && fix_.source == Source::kNmeaRmc) {  // the same RMC-only epoch again
+        repeats_ = repeats_ == 0xFFFFFFFFU ? repeats_ : repeats_ + 1U;
+        return ApplyResult::kIgnored;
+      }
       if (same_utc(f) && fix_.source == Source::kNmeaGga) {  // complete the GGA epoch
         fix_.time.date_valid = f.time.date_valid;
         fix_.time.year = f.time.year;

@@ -47,6 +47,7 @@ GnssStats GnssDriver::stats() const noexcept {
   GnssStats s = parser_.stats();
   count(s.ring_overflow, ring_overflow_);
   s.fixes = fixes_.fixes();
+  s.repeated_epochs = fixes_.repeats();
   return s;
 }
 

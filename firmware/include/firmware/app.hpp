@@ -135,6 +135,10 @@ class App {
   /// The built-in solvers (valid after init(cfg, clock)); for telemetry and timing reports.
   [[nodiscard]] const MheAdapter& builtin_mhe() const noexcept { return mhe_; }
   [[nodiscard]] const NmpcAdapter& builtin_nmpc() const noexcept { return nmpc_; }
+  /// Mutable access for wrappers bound with init(cfg, clock, est, ctrl) after init(cfg, clock)
+  /// (the simulator's solver fault injection delegates to the built-in solvers).
+  [[nodiscard]] MheAdapter& builtin_mhe() noexcept { return mhe_; }
+  [[nodiscard]] NmpcAdapter& builtin_nmpc() noexcept { return nmpc_; }
 
   /// Restart the per-task timing statistics and the delay statistics (after start-up).
   void reset_timing_stats() noexcept {
@@ -185,7 +189,12 @@ class App {
   bool rtk_fixed_ = false;
   bool gate_anchored_ = false;       ///< glitch gate has an accepted fix to compare with
   std::uint64_t gate_t_us_ = 0U;     ///< time of the gate's accepted fix
-  Real gate_xt_ = 0.0F, gate_yt_ = 0.0F, gate_xi_ = 0.0F, gate_yi_ = 0.0F;
+  /// Per antenna: last accepted fix, track-direction reference point and unit vector.
+  struct GateTrack {
+    Real x = 0.0F, y = 0.0F, ref_x = 0.0F, ref_y = 0.0F, ux = 0.0F, uy = 0.0F;
+    bool dir_valid = false;
+  };
+  GateTrack gate_t_{}, gate_i_{};
   bool init_ok_ = false;
   SteeringRefMsg ref_{};             ///< reference the loops track
   std::uint32_t delay_pending_seq_ = 0U;

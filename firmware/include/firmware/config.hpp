@@ -24,15 +24,19 @@ struct SensorLimits {
   Real v_max_mps = 5.0F;
   Real pos_abs_max_m = 5000.0F;       ///< local frame extent
   std::uint64_t sample_stale_us = 50000U;  ///< 100 Hz sensor older than this = invalid
-  /// GNSS glitch gate (sense task): a fix whose antenna moved further from the last accepted
-  /// fix than the vehicle can travel in the elapsed time (|v| * gate_speed_factor +
-  /// gate_speed_margin_mps) plus gate_sigmas standard deviations of the receiver's position
-  /// noise is rejected and counted (SensorFaultCounters::gnss_glitch). When no fix has been
-  /// accepted for gate_anchor_us the next plausible-format fix re-anchors the gate (counted).
+  /// GNSS glitch gate (sense task). Each antenna's position is predicted from its last accepted
+  /// fix along its track direction (from the accepted fixes, once it has moved
+  /// gnss_gate_heading_m) with the measured wheel speed; a fix further from the prediction than
+  /// gate_sigmas * sqrt(2) * gnss_sigma_m + (gate_track_frac * |v| + gate_speed_margin_mps) * dt
+  /// is rejected and counted (SensorFaultCounters::gnss_glitch). Without a track direction the
+  /// prediction is the last fix and the travel term is (gate_speed_factor * |v| + margin) * dt.
+  /// When no fix has been accepted for gate_anchor_us the next fix re-anchors the gate (counted).
   Real gnss_sigma_m = 0.02F;               ///< receiver position noise, 1 sigma per axis (RTK fixed)
   Real gnss_gate_sigmas = 5.0F;
+  Real gnss_gate_track_frac = 0.3F;        ///< slip, heading and curvature error per metre predicted
   Real gnss_gate_speed_factor = 1.25F;
-  Real gnss_gate_speed_margin_mps = 0.2F;
+  Real gnss_gate_speed_margin_mps = 0.1F;
+  Real gnss_gate_heading_m = 0.3F;
   std::uint64_t gnss_gate_anchor_us = 2000000U;  ///< > SupervisorConfig::gps_stale_stop_us
 };
 

@@ -71,6 +71,34 @@ TEST(GnssDriver, PublishesOneFixPerEpochWithTimeAndAge) {
   EXPECT_EQ(drv.stats().fixes, 2U);
 }
 
+TEST(GnssDriver, ARepeatedSentenceIsNotANewEpoch) {
+  ScriptUart uart;
+  GnssDriver drv(uart, GnssConfig{});
+  uart.load(kGga1 + kRmc1);
+  drv.poll(1000000U);
+  // A frozen receiver repeats its last GGA (and RMC) unchanged: counted, no new fix.
+  for (int i = 0; i < 3; ++i) {
+    uart.load(kGga1 + kRmc1);
+    drv.poll(1200000U + 200000U * static_cast<std::uint64_t>(i));
+  }
+  GnssSample s = drv.latest(2000000U);
+  EXPECT_EQ(s.sequence, 1U);
+  EXPECT_EQ(s.sample_time_us, 1000000U);  // the age keeps growing: the supervisor sees it stale
+  EXPECT_EQ(drv.stats().repeated_epochs, 3U);
+  EXPECT_EQ(drv.stats().faults(), 3U);
+  uart.load(kGga2);
+  drv.poll(2100000U);
+  s = drv.latest(2100000U);
+  EXPECT_EQ(s.sequence, 2U);
+  // An RMC-only stream repeating itself, likewise.
+  ScriptUart u2;
+  GnssDriver d2(u2, GnssConfig{});
+  u2.load(kRmc1 + kRmc1);
+  d2.poll(0U);
+  EXPECT_EQ(d2.latest(0U).sequence, 1U);
+  EXPECT_EQ(d2.stats().repeated_epochs, 1U);
+}
+
 TEST(GnssDriver, RmcBeforeGgaIsStillOneEpoch) {
   ScriptUart uart;
   GnssDriver drv(uart, GnssConfig{});
@@ -185,7 +213,10 @@ TEST(GnssDriver, PollIsBoundedAndAllocationFree) {
     drv.poll(polls * 10000U);
   }
   EXPECT_EQ(drv.stats().nmea.decoded, 100U);
-  EXPECT_EQ(drv.stats().faults(), 0U);
+  // The same sentence 100 times: one fix and 99 repeats of its epoch (a frozen stream), no
+  // other fault.
+  EXPECT_EQ(drv.stats().repeated_epochs, 99U);
+  EXPECT_EQ(drv.stats().faults(), 99U);
 }
 
 TEST(GnssDriver, AFullRingOfSmallMessagesIsNotAnOverflow) {

@@ -179,7 +179,8 @@ TEST(App, GnssGlitchGateRejectsAJumpAndCountsIt) {
   ASSERT_EQ(g_app.mode(), Mode::kEngaged);
   const auto glitches0 = g_app.telemetry().sensor_faults.gnss_glitch;
   EXPECT_EQ(glitches0, 0U);
-  // Standing still (v = 0): the gate is 0.2 m/s * dt + 5 * sqrt(2) * 2 cm = 0.18 m over 200 ms.
+  // Standing still (v = 0, no track direction): the gate is 0.1 m/s * dt + 5 * sqrt(2) * 2 cm
+  // = 0.16 m over 200 ms.
   // One fix 1 m north: rejected and counted, the mode stays ENGAGED (one missed fix).
   const std::uint64_t epoch = (r.now / 200000U + 1U) * 200000U;
   run_at(r, static_cast<int>((epoch - r.now) / 10000U), 0.0F, 0.0F);
@@ -206,7 +207,9 @@ TEST(App, GnssGlitchGateRejectsAJumpAndCountsIt) {
 TEST(App, GnssGateAllowsTheDistanceTheVehicleCanTravel) {
   Rig r;
   ASSERT_EQ(r.init(), tt::fw::InitStatus::kOk);
-  // 2 m/s measured: 0.2 s * (2 * 1.25 + 0.2) m/s + 0.14 m = 0.68 m per fix is plausible.
+  // 2 m/s measured, 3 m/s over the ground (slip -50 %): first without a track direction
+  // (0.2 s * (2 * 1.25 + 0.1) m/s + 0.14 m = 0.66 m per fix), then along the track from the
+  // last fix (0.4 m predicted, 0.2 m off <= 0.14 + 0.2 * (0.3 * 2 + 0.1) = 0.28 m).
   tt::fw::Real y = 0.0F;
   for (int k = 0; k < 30; ++k) {
     for (int i = 0; i < 20; ++i) {
@@ -220,6 +223,31 @@ TEST(App, GnssGateAllowsTheDistanceTheVehicleCanTravel) {
   }
   EXPECT_EQ(g_app.telemetry().sensor_faults.gnss_glitch, 0U);
   EXPECT_TRUE(g_app.telemetry().ready);
+}
+
+TEST(App, GnssGateRejectsASidewaysJumpWhileDriving) {
+  Rig r;
+  ASSERT_EQ(r.init(), tt::fw::InitStatus::kOk);
+  // 1 m/s east, fixes every 0.2 s; then every fix 1 m north: the predicted position stays on
+  // the track, so the fixes are rejected until the anchor times out (2 s).
+  tt::fw::Real x = 0.0F;
+  auto drive = [&](int epochs, tt::fw::Real north) {
+    for (int k = 0; k < epochs; ++k) {
+      for (int i = 0; i < 20; ++i) {
+        r.in = healthy_inputs(r.now, x, north);
+        r.in.speed.v_mps = 1.0F;
+        ManualClock::ticks() += 50U;
+        g_app.tick(r.now, r.in, r.out);
+        r.now += 10000U;
+      }
+      x += 0.2F;
+    }
+  };
+  drive(20, 0.0F);
+  EXPECT_EQ(g_app.telemetry().sensor_faults.gnss_glitch, 0U);
+  drive(9, 1.0F);  // 1.8 s
+  EXPECT_EQ(g_app.telemetry().sensor_faults.gnss_glitch, 9U);
+  EXPECT_EQ(g_app.telemetry().sensor_faults.gnss_reanchor, 0U);
 }
 
 TEST(App, RejectsABadGlitchGate) {

@@ -6,3 +6,8 @@ target_compile_definitions(test_tools_field_run_closed_loop PRIVATE TT_SCENARIO_
 if(TARGET tt::firmware AND EXISTS ${PROJECT_SOURCE_DIR}/firmware/include/firmware/recorder.hpp)
   tt_add_gtest(test_tools_field_run_audit SOURCES audit_test.cpp LIBS tt::field_run tt::firmware)
 endif()
+# Issue 9: the fault campaign and a short soak (about 15 s in host-debug together: label long).
+if(TARGET tt::firmware AND EXISTS ${PROJECT_SOURCE_DIR}/firmware/include/firmware/app.hpp)
+  tt_add_gtest(test_tools_field_run_reliability SOURCES reliability_test.cpp LIBS tt::field_run LABELS long)
+  target_compile_definitions(test_tools_field_run_reliability PRIVATE TT_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+endif()

@@ -9,13 +9,19 @@
 #include <string>
 
 #include "board/cycle_clock.hpp"
+#include "drivers/can/can_node.hpp"
+#include "drivers/can/isobus_guidance.hpp"
 #include "drivers/gnss/gnss_driver.hpp"
 #include "drivers/sensors/angle_sensors.hpp"
 #include "gnss_sim.hpp"
 #include "sim_adc.hpp"
+#include "sim_can.hpp"
+#include "sim_valve.hpp"
 #include "field_run/controller.hpp"
 #include "firmware/app.hpp"
+#include "firmware/can_link.hpp"
 #include "firmware/driver_adapters.hpp"
+#include "firmware/recorder.hpp"
 
 namespace tt::field_run {
 
@@ -60,7 +66,7 @@ fw::PathSpec to_path(const course::Course& c) {
 constexpr double kOriginLat = 50.8633, kOriginLon = 4.6806, kOriginH = 60.0, kGeoidSep = 47.0;
 
 /// One NMEA GGA sentence (8 decimals of arc-minutes, about 0.02 mm) for a fix at epoch time t.
-std::string gga(double t, const drivers::gnss::Geodetic* g) {
+std::string gga(double t, const drivers::gnss::Geodetic* g, int quality = 4) {
   const double tod = 43200.0 + t;  // the run starts at 12:00:00 UTC
   const int hh = static_cast<int>(tod / 3600.0) % 24;
   const int mm = static_cast<int>(std::fmod(tod, 3600.0) / 60.0);
@@ -71,9 +77,9 @@ std::string gga(double t, const drivers::gnss::Geodetic* g) {
   } else {
     const double alat = std::fabs(g->lat_deg), alon = std::fabs(g->lon_deg);
     const int dlat = static_cast<int>(alat), dlon = static_cast<int>(alon);
-    body = fmt::format("GPGGA,{:02d}{:02d}{:05.2f},{:02d}{:011.8f},{},{:03d}{:011.8f},{},4,14,0.7,{:.4f},M,{:.3f},M,1.0,0001",
+    body = fmt::format("GPGGA,{:02d}{:02d}{:05.2f},{:02d}{:011.8f},{},{:03d}{:011.8f},{},{},14,0.7,{:.4f},M,{:.3f},M,1.0,0001",
                        hh, mm, ss, dlat, (alat - dlat) * 60.0, g->lat_deg >= 0.0 ? 'N' : 'S', dlon,
-                       (alon - dlon) * 60.0, g->lon_deg >= 0.0 ? 'E' : 'W', g->height_m - kGeoidSep, kGeoidSep);
+                       (alon - dlon) * 60.0, g->lon_deg >= 0.0 ? 'E' : 'W', quality, g->height_m - kGeoidSep, kGeoidSep);
   }
   unsigned cs = 0U;
   for (char c : body) {
@@ -150,6 +156,81 @@ void apply_ctl_tuning(const scenario::Scenario& sc, fw::AppConfig& cfg) {
   cfg.guidance.trim_tau_s = kTrimTauS;
 }
 
+// --- Fault injection at the firmware's boundaries (scenario [[fault]] types, docs/rel.md) ---
+
+using FaultType = scenario::Fault::Type;
+
+/// The CAN wiring of the field run (controller.can_bus): our node at 0x2C, the valve at 0x13
+/// sending Machine Info every 20 ms (the supervisor's CAN-lost degrade timeout is 50 ms), the
+/// trailer-joint and pedal actuators on their own identifiers, commands in [-1, 1].
+drivers::can::CanNodeConfig can_node_config() {
+  drivers::can::CanNodeConfig c{};
+  for (drivers::can::ActuatorConfig* a : {&c.drawbar, &c.pedal}) {
+    a->min_command = fx::Q16_16::from_int(-1);
+    a->max_command = fx::Q16_16::from_int(1);
+    a->raw_per_unit = fx::Q16_16::from_int(10000);
+  }
+  c.drawbar.can_id = 0x0CFF0A2CU;
+  c.pedal.can_id = 0x0CFF0B2CU;
+  const char* bad = nullptr;
+  if (!drivers::can::validate(c, &bad)) {
+    throw std::runtime_error(std::string("firmware adapter: CAN node configuration rejected: ") + bad);
+  }
+  return c;
+}
+constexpr board::sim::SimValveParams kValveParams{0x13U, 0x2CU, 20000U, 250000U};
+constexpr std::uint8_t kForeignAddress = 0x20U;
+
+/// Delegates to the App's built-in NMHE; reports the iteration cap reached while forced.
+/// (The RTI solvers clamp an iteration cap of 0 to one iteration, so the cap-reached status is
+/// what a cap of 0 would give; the firmware's fallback path handles it as it would.)
+class FaultMhe final : public fw::IEstimator {
+ public:
+  fw::MheAdapter* inner = nullptr;
+  bool no_converge = false;
+  [[nodiscard]] solver::Status prepare() noexcept override { return inner->prepare(); }
+  [[nodiscard]] solver::Status feedback(const fw::EstimatorMeasurement& m, fw::EstimateMsg& out) noexcept override {
+    const solver::Status st = inner->feedback(m, out);
+    return no_converge && st == solver::Status::kOk ? solver::Status::kMaxIter : st;
+  }
+  void reset() noexcept override { inner->reset(); }
+  [[nodiscard]] fw::SolverTimes times() const noexcept override { return inner->times(); }
+};
+
+/// Delegates to the App's built-in CeNMPC; forced non-convergence as above; an overrun adds
+/// simulated time to the feedback (virtual clock: the scheduler measures it as execution time).
+class FaultNmpc final : public fw::IController {
+ public:
+  fw::NmpcAdapter* inner = nullptr;
+  bool no_converge = false;
+  std::uint64_t overrun_ns = 0U;
+  std::uint64_t* virtual_ns = nullptr;
+  [[nodiscard]] solver::Status prepare() noexcept override { return inner->prepare(); }
+  [[nodiscard]] solver::Status feedback(const fw::ControlRequest& req, fw::ControlPlan& plan) noexcept override {
+    const solver::Status st = inner->feedback(req, plan);
+    if (virtual_ns != nullptr) {
+      *virtual_ns += overrun_ns;
+    }
+    return no_converge && st == solver::Status::kOk ? solver::Status::kMaxIter : st;
+  }
+  void reset() noexcept override { inner->reset(); }
+  [[nodiscard]] fw::SolverTimes times() const noexcept override { return inner->times(); }
+};
+
+std::uint64_t splitmix64(std::uint64_t& x) {
+  std::uint64_t z = (x += 0x9E3779B97F4A7C15ULL);
+  z = (z ^ (z >> 30U)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27U)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31U);
+}
+
+void fnv1a(std::uint64_t& h, const std::uint8_t* p, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i) {
+    h ^= p[i];
+    h *= 0x100000001B3ULL;
+  }
+}
+
 class FirmwareController final : public ControllerUnderTest {
  public:
   explicit FirmwareController(ClockMode mode)
@@ -159,7 +240,12 @@ class FirmwareController final : public ControllerUnderTest {
         drv_t_(std::make_unique<drivers::gnss::GnssDriver>(uart_t_, gnss_cfg_)),
         drv_i_(std::make_unique<drivers::gnss::GnssDriver>(uart_i_, gnss_cfg_)) {
     (void)frame_.set_origin(gnss_cfg_.origin);
-    if (!pot_.configure(pot_cal()) || !joint_.configure(inductive_cal(0.04, 45)) ||
+    // Joint stuck detection: 1.5 s unchanged while driven beyond half scale (the trailer valve's
+    // 120 ms dead time, 0.25 s lag, 1 deg play and the 1 deg resolution need about 0.6 s to show
+    // a change at half scale; 0.5 s gave false alarms after a re-engage from standstill).
+    auto joint_cal = inductive_cal(0.04, 45);
+    joint_cal.stuck_samples = 150U;
+    if (!pot_.configure(pot_cal()) || !joint_.configure(joint_cal) ||
         !hitch_.configure(inductive_cal(0.02, 85))) {
       throw std::runtime_error("firmware adapter: a sensor calibration was rejected by the drivers");
     }
@@ -188,7 +274,37 @@ class FirmwareController final : public ControllerUnderTest {
     if (sc.controller.tuning == "ctl") {
       apply_ctl_tuning(sc, cfg);
     }
-    const fw::InitStatus st = app_->init(cfg, clock_);
+    faults_ = sc.faults;
+    std::stable_sort(faults_.begin(), faults_.end(),
+                     [](const scenario::Fault& a, const scenario::Fault& b) { return a.start < b.start; });
+    active_.clear();
+    next_fault_ = 0U;
+    choice_ = sc.controller;
+    wheelbase_ = cfg.vehicle.L_t_m;
+    fault_rng_ = sc.seed ^ 0xFA017ULL;
+    fw::InitStatus st = app_->init(cfg, clock_);
+    // Solver faults: wrappers around the built-in solvers (bound by a second init).
+    bool wrap = false;
+    for (const auto& f : faults_) {
+      wrap = wrap || f.type == FaultType::SolverNoConverge || f.type == FaultType::TaskOverrun;
+    }
+    if (st == fw::InitStatus::kOk && wrap) {
+      fmhe_.inner = &app_->builtin_mhe();
+      fnmpc_.inner = &app_->builtin_nmpc();
+      fnmpc_.virtual_ns = mode_ == ClockMode::Virtual ? &g_virtual_ns : nullptr;
+      st = app_->init(cfg, clock_, fmhe_, fnmpc_);
+    }
+    if (choice_.can_bus) {
+      node_ = std::make_unique<drivers::can::CanNode>(can_node_config());
+      bus_ = std::make_unique<board::sim::SimCanBus>();
+      valve_ = std::make_unique<board::sim::SimSteeringValve>(kValveParams);
+      const auto nc = can_node_config();
+      act_i_ = std::make_unique<board::sim::SimActuator>(nc.drawbar);
+      act_p_ = std::make_unique<board::sim::SimActuator>(nc.pedal);
+      if (!bus_->attach(*valve_) || !bus_->attach(*act_i_) || !bus_->attach(*act_p_)) {
+        throw std::runtime_error("firmware adapter: cannot attach the simulated CAN peers");
+      }
+    }
     if (st != fw::InitStatus::kOk) {
       throw std::runtime_error(std::string("firmware App::init failed: ") + fw::to_string(st) +
                                (st == fw::InitStatus::kNoSolvers
@@ -197,25 +313,73 @@ class FirmwareController final : public ControllerUnderTest {
     }
   }
 
+  /// Faults active at t (faults_ sorted by start; a soak schedules hundreds).
+  void update_active(double t) {
+    while (next_fault_ < faults_.size() && faults_[next_fault_].start <= t) {
+      active_.push_back(&faults_[next_fault_]);
+      ++next_fault_;
+    }
+    active_.erase(std::remove_if(active_.begin(), active_.end(),
+                                 [t](const scenario::Fault* f) { return t >= f->start + f->duration; }),
+                  active_.end());
+  }
+  [[nodiscard]] const scenario::Fault* active(FaultType type, double t) const {
+    for (const scenario::Fault* f : active_) {
+      if (f->type == type && t >= f->start && t < f->start + f->duration) {
+        return f;
+      }
+    }
+    return nullptr;
+  }
+
+  void push_sentence(board::sim::SimUart& u, const std::string& sentence, double t) {
+    if (const auto* f = active(FaultType::UartGarbage, t)) {
+      std::string junk(f->bytes, '\0');
+      for (char& c : junk) {
+        c = static_cast<char>(splitmix64(fault_rng_) & 0xFFU);
+      }
+      u.push(junk);
+    }
+    if (active(FaultType::UartTruncated, t) != nullptr) {
+      u.push(sentence.substr(0, sentence.size() / 2U));
+      return;
+    }
+    u.push(sentence);
+  }
+
   void tick(std::uint64_t now_us, const plant::SensorFrame& s, plant::PlantCommand& out) override {
     if (mode_ == ClockMode::Virtual) {
       g_virtual_ns = now_us * 1000U;
     }
+    const double ts = static_cast<double>(now_us) * 1e-6;
+    update_active(ts);
     fw::SensorInputs in{};
     // GNSS through the drivers: the simulated receivers write NMEA GGA to their serial lines,
     // the firmware's GnssDriver reads them through the UART HAL, and the firmware's
     // to_fw_gnss() builds the fix (t_us = time the sentence was read, as on the vehicle).
     if (s.gps_new) {
       const plant::GpsFix& f = s.gps;
-      if (f.valid) {
-        const auto gt = frame_.from_enu(f.tractor_x, f.tractor_y, 0.0);
-        const auto gi = frame_.from_enu(f.trailer_x, f.trailer_y, 0.0);
-        uart_t_.push(gga(f.time, &gt));
-        uart_i_.push(gga(f.time, &gi));
+      std::string st_t, st_i;
+      if (active(FaultType::GpsFrozen, ts) != nullptr && !last_gga_t_.empty()) {
+        st_t = last_gga_t_;  // the receiver repeats its last sentence unchanged
+        st_i = last_gga_i_;
+      } else if (f.valid) {
+        const auto* jump = active(FaultType::GpsJump, ts);
+        const double dy = jump != nullptr ? jump->offset : 0.0;
+        const auto* q = active(FaultType::GpsQuality, ts);
+        const int quality = q == nullptr ? 4 : (q->what == "float" ? 5 : 1);
+        const auto gt = frame_.from_enu(f.tractor_x, f.tractor_y + dy, 0.0);
+        const auto gi = frame_.from_enu(f.trailer_x, f.trailer_y + dy, 0.0);
+        st_t = gga(f.time, &gt, quality);
+        st_i = gga(f.time, &gi, quality);
       } else {
-        uart_t_.push(gga(f.time, nullptr));
-        uart_i_.push(gga(f.time, nullptr));
+        st_t = gga(f.time, nullptr);
+        st_i = st_t;
       }
+      last_gga_t_ = st_t;
+      last_gga_i_ = st_i;
+      push_sentence(uart_t_, st_t, ts);
+      push_sentence(uart_i_, st_i, ts);
     }
     drv_t_->poll(now_us);
     drv_i_->poll(now_us);
@@ -225,39 +389,120 @@ class FirmwareController final : public ControllerUnderTest {
       in.gnss = fw::to_fw_gnss(st, si);
     }
     // Angles through the simulated ADC and the firmware's sensor drivers. Stuck detection of
-    // the inductive sensors is not armed (motion_expected = false): the App does not publish
-    // when it expects the joint to move.
+    // the joint sensor is armed (CAN wiring only) while the joint valve is driven beyond half
+    // scale; the hitch sensor's stays off (nothing drives the hitch).
     pot_model_.set_angle_deg(s.steer_tractor / plant::kDeg);
     joint_model_.set_angle_deg(s.steer_trailer / plant::kDeg);
     hitch_model_.set_angle_deg(s.hitch / plant::kDeg);
+    for (const FaultType ft : {FaultType::SensorOpen, FaultType::SensorShort}) {
+      if (const auto* f = active(ft, ts)) {
+        const std::uint8_t ch = f->what == "steer" ? kChSteer : (f->what == "joint" ? kChJoint : kChHitch);
+        adc_.set_voltage(ch, ft == FaultType::SensorOpen ? 0.0 : adc_.vref());
+      }
+    }
+    const bool joint_driven = choice_.can_bus && std::fabs(last_u_i_) >= 0.5;
     const auto a_t = pot_.sample(adc_, kChSteer);
-    const auto a_i = joint_.sample(adc_, kChJoint, false);
+    const auto a_i = joint_.sample(adc_, kChJoint, joint_driven);
     const auto a_b = hitch_.sample(adc_, kChHitch, false);
     in.steer = fw::to_fw_steering(a_t, a_i, a_b, now_us);
     in.speed.t_us = now_us;
     in.speed.speed_valid = in.speed.pedal_valid = true;
     in.speed.v_mps = static_cast<float>(s.wheel_speed);
     in.speed.pedal_pos = static_cast<float>(s.pedal);
-    in.can.last_rx_us = now_us;
+    if (const auto* f = active(FaultType::MeasNonFinite, ts)) {
+      const float bad = f->inf ? std::numeric_limits<float>::infinity() : std::numeric_limits<float>::quiet_NaN();
+      if (f->what == "steer") {
+        in.steer.delta_t_rad = bad;
+      } else if (f->what == "speed") {
+        in.speed.v_mps = bad;
+      } else {
+        in.gnss.x_t_m = bad;
+      }
+    }
     in.raw.steer_pot_counts = static_cast<std::uint16_t>(a_t.counts);
     in.raw.joint_counts = static_cast<std::uint16_t>(a_i.counts);
     in.raw.hitch_counts = static_cast<std::uint16_t>(a_b.counts);
-    // The operator: engages as soon as the firmware reports ready (a rising edge), once.
+    // CAN: the firmware's node on the simulated bus (faults at the bus and the valve), or
+    // (default) a healthy link without frames.
+    bool handback = false;
+    if (choice_.can_bus) {
+      apply_can_faults(ts, now_us);
+      node_->poll(*bus_, now_us);
+      link_.update(*node_, app_->mode(), now_us, in.can, handback);
+    } else {
+      in.can.last_rx_us = now_us;
+    }
+    // The operator.
     const fw::Telemetry& t0 = app_->telemetry();
-    const bool want_engage = !engage_sent_ && t0.ready && app_->mode() == fw::Mode::kStandby;
+    const fw::Mode m0 = app_->mode();
+    if (m0 != op_mode_) {
+      op_mode_ = m0;
+      op_mode_since_us_ = now_us;
+    }
+    const bool auto_op = choice_.operator_model == "auto";
+    const std::uint64_t reengage_us = static_cast<std::uint64_t>(choice_.operator_reengage_s * 1e6);
+    const std::uint64_t reset_us = static_cast<std::uint64_t>(choice_.operator_reset_s * 1e6);
+    const bool want_engage = t0.ready && m0 == fw::Mode::kStandby &&
+                             (!engage_sent_ || (auto_op && now_us - op_mode_since_us_ >= reengage_us &&
+                                                now_us - last_op_pulse_us_ >= reengage_us));
+    const bool want_reset = auto_op && m0 == fw::Mode::kSafeStop && now_us - op_mode_since_us_ >= reset_us &&
+                            now_us - last_op_pulse_us_ >= reset_us;
     in.op.engage = want_engage;
+    in.op.reset = want_reset;
+    in.op.disengage = handback;
     if (want_engage) {
+      if (!engage_sent_) {
+        engage_us_ = now_us;
+      }
       engage_sent_ = true;
-      engage_us_ = now_us;
+      ++engages_;
+      last_op_pulse_us_ = now_us;
+    }
+    if (want_reset) {
+      ++resets_;
+      last_op_pulse_us_ = now_us;
+    }
+    fmhe_.no_converge = false;
+    fnmpc_.no_converge = false;
+    fnmpc_.overrun_ns = 0U;
+    if (const auto* f = active(FaultType::SolverNoConverge, ts)) {
+      (f->what == "mhe" ? fmhe_.no_converge : fnmpc_.no_converge) = true;
+    }
+    if (const auto* f = active(FaultType::TaskOverrun, ts)) {
+      fnmpc_.overrun_ns = static_cast<std::uint64_t>(f->overrun * 1e9);
     }
     fw::ActuatorOutputs o{};
+    if (probe_ != nullptr) {
+      probe_->before();
+    }
     app_->tick(now_us, in, o);
-    out.tractor_valve = o.steer_valve_t.to_double();
-    out.trailer_valve = o.steer_valve_i.to_double();
-    out.pedal_valve = o.throttle_valve.to_double();
+    if (probe_ != nullptr) {
+      probe_->after();
+    }
+    last_u_i_ = o.steer_valve_i.to_double();
+    if (choice_.can_bus) {
+      link_.command(*node_, o, app_->telemetry().applied_ref, wheelbase_);
+      node_->service(*bus_, now_us);
+      bus_->step(now_us);
+      // What the valves do: the ISOBUS valve steers the tractor only while it is engaged (its
+      // proportional drive is the firmware's PI output, the plant's valve model); the joint and
+      // pedal actuators apply the commands they decoded from their frames.
+      out.tractor_valve = valve_->steering() ? o.steer_valve_t.to_double() : 0.0;
+      out.trailer_valve = act_i_->enabled() ? act_i_->command().to_double() : 0.0;
+      out.pedal_valve = act_p_->enabled() ? act_p_->command().to_double() : 0.0;
+      check_command(valve_->commanded().to_double(), 1.0e4);
+    } else {
+      out.tractor_valve = o.steer_valve_t.to_double();
+      out.trailer_valve = o.steer_valve_i.to_double();
+      out.pedal_valve = o.throttle_valve.to_double();
+    }
+    check_command(out.tractor_valve, 1.0);
+    check_command(out.trailer_valve, 1.0);
+    check_command(out.pedal_valve, 1.0);
     if (o.safe_stop) {
       ++safe_stop_ticks_;
     }
+    trace_recorder();
     // Per-cycle solver timing (the App publishes the last cycle's figures).
     const fw::Telemetry& t = app_->telemetry();
     if (t.est_ctrl.cmd.seq != last_cmd_seq_) {
@@ -289,6 +534,66 @@ class FirmwareController final : public ControllerUnderTest {
       }
     }
   }
+
+  void apply_can_faults(double t, std::uint64_t now_us) {
+    bus_->stall_tx(active(FaultType::CanTxFull, t) != nullptr);
+    const bool off = active(FaultType::CanBusOff, t) != nullptr;
+    if (off != bus_off_applied_) {
+      bus_off_applied_ = off;
+      bus_->set_bus_state(off ? drivers::hal::CanBusState::BusOff : drivers::hal::CanBusState::ErrorActive,
+                          off ? 256U : 0U, 0U);
+    }
+    valve_->set_silent(active(FaultType::CanInfoStop, t) != nullptr);
+    if (active(FaultType::CanForeignSource, t) != nullptr) {
+      // Another node claims to be the valve: not ready, reset requested (would disengage us).
+      drivers::isobus::MachineInfo mi{};
+      mi.readiness = drivers::isobus::TwoBit::Off;
+      mi.reset_request = drivers::isobus::TwoBit::On;
+      mi.exit_reason = static_cast<std::uint8_t>(drivers::isobus::ExitReason::OperatorOverride);
+      static_cast<void>(bus_->inject(drivers::isobus::encode_machine_info(mi, kForeignAddress, 0xFFU), now_us));
+    }
+    const auto* dis = active(FaultType::ValveDisengage, t);
+    if (dis != nullptr && dis != override_done_) {
+      override_done_ = dis;
+      valve_->operator_override();
+    }
+  }
+
+  void check_command(double u, double bound) {
+    if (!std::isfinite(u) || std::fabs(u) > bound) {
+      ++bad_commands_;
+    }
+    if (bound <= 1.0 && std::isfinite(u)) {
+      max_abs_command_ = std::max(max_abs_command_, std::fabs(u));
+    }
+  }
+
+  /// Read every new flight-recorder record (one per 5 Hz frame) before the ring can overwrite it.
+  void trace_recorder() {
+    ++ticks_;
+    const fw::FlightRecorder& rec = app_->recorder();
+    const std::uint64_t pushed = static_cast<std::uint64_t>(rec.size()) + rec.dropped();
+    trace_.expected = (ticks_ + fw::kHyperPeriodTicks - 1U) / fw::kHyperPeriodTicks;
+    while (trace_.records < pushed) {
+      const std::uint64_t back = pushed - trace_.records;  // 1 = newest
+      ++trace_.records;
+      if (back > rec.size()) {
+        continue;  // overwritten before it could be read
+      }
+      const fw::Record& r = rec.at(rec.size() - static_cast<std::size_t>(back));
+      std::uint8_t buf[fw::kPackedRecordSize];
+      static_cast<void>(fw::encode_record(r, buf));
+      fnv1a(trace_.digest, buf, sizeof buf);
+      if (trace_.read > 0U && r.t_us != last_record_us_ + 200000U) {
+        ++trace_.gaps;
+      }
+      last_record_us_ = r.t_us;
+      ++trace_.read;
+    }
+  }
+
+  void set_tick_probe(TickProbe* probe) override { probe_ = probe; }
+  [[nodiscard]] RecorderTrace recorder_trace() const override { return trace_; }
 
   [[nodiscard]] std::vector<std::uint8_t> flight_log() const override {
     std::vector<std::uint8_t> out(app_->recorder().export_size());
@@ -372,7 +677,49 @@ class FirmwareController final : public ControllerUnderTest {
     r.counters["engaged_at_s"] = engage_sent_ ? static_cast<double>(engage_us_) * 1e-6 : -1.0;
     r.counters["final_mode"] = static_cast<double>(t.mode);
     r.counters["measurement_to_command_delay_max_us"] = t.delay_us.max;
-    r.counters["recorder_records"] = static_cast<double>(app_->recorder().export_size());
+    r.counters["recorder_records"] = static_cast<double>(app_->recorder().size());
+    r.counters["recorder_dropped"] = app_->recorder().dropped();
+    r.counters["recorder_records_pushed"] = static_cast<double>(trace_.records);
+    r.counters["recorder_records_read"] = static_cast<double>(trace_.read);
+    r.counters["recorder_records_expected"] = static_cast<double>(trace_.expected);
+    r.counters["recorder_gaps"] = static_cast<double>(trace_.gaps);
+    r.counters["bad_valve_commands"] = static_cast<double>(bad_commands_);
+    r.counters["max_abs_valve_command"] = max_abs_command_;
+    r.counters["sensor_faults_joint"] = t.sensor_faults.joint;
+    r.counters["sensor_faults_hitch"] = t.sensor_faults.hitch;
+    r.counters["sensor_faults_speed"] = t.sensor_faults.speed;
+    r.counters["gnss_glitches"] = t.sensor_faults.gnss_glitch;
+    r.counters["gnss_reanchors"] = t.sensor_faults.gnss_reanchor;
+    r.counters["gnss_checksum_errors"] =
+        static_cast<double>(drv_t_->stats().nmea.checksum_errors) + drv_i_->stats().nmea.checksum_errors;
+    r.counters["gnss_truncated"] = static_cast<double>(drv_t_->stats().nmea.truncated) + drv_i_->stats().nmea.truncated;
+    r.counters["gnss_garbage_bytes"] =
+        static_cast<double>(drv_t_->stats().garbage_bytes) + drv_i_->stats().garbage_bytes;
+    r.counters["joint_stuck_events"] = joint_.counters().stuck;
+    r.counters["steer_open_circuit"] = pot_.counters().open_circuit;
+    r.counters["steer_short_circuit"] = pot_.counters().short_circuit;
+    r.counters["supervisor_transitions"] = app_->supervisor().transitions();
+    r.counters["operator_engages"] = static_cast<double>(engages_);
+    r.counters["operator_resets"] = static_cast<double>(resets_);
+    r.counters["scheduler_ticks"] = static_cast<double>(t.tick);
+    r.counters["slip_warnings"] = t.slip_warnings;
+    if (choice_.can_bus) {
+      const auto& gc = node_->guidance().counters();
+      r.counters["can_info_frames"] = gc.info_frames;
+      r.counters["can_unexpected_source"] = gc.unexpected_source;
+      r.counters["can_info_timeouts"] = gc.timeouts;
+      r.counters["can_valve_disengagements"] = gc.valve_disengagements;
+      r.counters["can_engagements"] = gc.engagements;
+      r.counters["can_bus_off_events"] = node_->counters().bus_off_events;
+      r.counters["can_frames_rx"] = node_->counters().frames_rx;
+      r.counters["can_link_handbacks"] = link_.counters().handbacks;
+      r.counters["can_link_losses"] = link_.counters().link_losses;
+      r.counters["can_tx_refused"] = static_cast<double>(node_->guidance().tx().counters().failures) +
+                                     node_->drawbar().tx().counters().failures + node_->pedal().tx().counters().failures;
+      r.counters["valve_commands"] = valve_->counters().commands;
+      r.counters["valve_timeouts"] = valve_->counters().timeouts;
+    }
+    r.notes.push_back(fmt::format("recorder digest {:016x} over {} records", trace_.digest, trace_.read));
     r.notes.push_back(std::string("final mode ") + fw::to_string(t.mode) + ", last event " + fw::to_string(t.last_event));
     if (mode_ == ClockMode::Real) {
       r.notes.push_back(
@@ -404,6 +751,30 @@ class FirmwareController final : public ControllerUnderTest {
   std::unique_ptr<drivers::gnss::GnssDriver> drv_t_, drv_i_;
   bool engage_sent_ = false;
   std::uint64_t engage_us_ = 0U;
+  // Fault injection, CAN wiring, operator, checks.
+  std::vector<scenario::Fault> faults_;
+  std::vector<const scenario::Fault*> active_;
+  std::size_t next_fault_ = 0U;
+  scenario::ControllerChoice choice_{};
+  float wheelbase_ = 2.0F;
+  std::uint64_t fault_rng_ = 0U;
+  std::string last_gga_t_, last_gga_i_;
+  FaultMhe fmhe_{};
+  FaultNmpc fnmpc_{};
+  std::unique_ptr<drivers::can::CanNode> node_;
+  std::unique_ptr<board::sim::SimCanBus> bus_;
+  std::unique_ptr<board::sim::SimSteeringValve> valve_;
+  std::unique_ptr<board::sim::SimActuator> act_i_, act_p_;
+  fw::CanLink link_{};
+  bool bus_off_applied_ = false;
+  const scenario::Fault* override_done_ = nullptr;
+  double last_u_i_ = 0.0;
+  fw::Mode op_mode_ = fw::Mode::kInit;
+  std::uint64_t op_mode_since_us_ = 0U, last_op_pulse_us_ = 0U, engages_ = 0U, resets_ = 0U;
+  std::uint64_t bad_commands_ = 0U, ticks_ = 0U, last_record_us_ = 0U;
+  double max_abs_command_ = 0.0;
+  RecorderTrace trace_{0U, 0U, 0U, 0U, 0xCBF29CE484222325ULL};
+  TickProbe* probe_ = nullptr;
   std::uint32_t last_cmd_seq_ = 0U;
   std::uint64_t safe_stop_ticks_ = 0U, fallback_cycles_ = 0U, cycles_ = 0U;
   Acc mhe_prep_, mhe_fb_, mhe_all_, nmpc_prep_, nmpc_fb_, nmpc_all_, both_, mhe_iter_, nmpc_iter_;

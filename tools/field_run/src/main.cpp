@@ -11,6 +11,7 @@
 
 #include "field_run/audit.hpp"
 #include "field_run/output.hpp"
+#include "field_run/reliability.hpp"
 #include "field_run/run.hpp"
 
 namespace {
@@ -126,6 +127,29 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   sweep->add_flag("-q,--quiet", quiet, "no progress indication");
 
+  std::string rel_base = "scenarios/campaign/base.toml";
+  std::string rel_out = "report";
+  double t0 = 20.0;
+  auto* campaign = app.add_subcommand("campaign", "fault-injection campaign: one run per case, table in DIR/campaign.md; "
+                                                  "exit 3 if a case fails");
+  campaign->add_option("base", rel_base, "base scenario (firmware, can_bus = true, operator = \"auto\")")
+      ->check(CLI::ExistingFile)
+      ->capture_default_str();
+  campaign->add_option("-o,--out", rel_out, "output folder (the report folder)")->capture_default_str();
+  campaign->add_option("--t0", t0, "fault start [s] (the firmware must be ENGAGED by then)")->capture_default_str();
+  field_run::SoakOptions soak_opt{};
+  auto* soak = app.add_subcommand("soak", "long run with random faults (seeded), counters, memory, recorder digest; "
+                                          "DIR/soak.md; exit 3 if a check fails");
+  soak->add_option("base", rel_base, "base scenario (closed course, can_bus = true, operator = \"auto\")")
+      ->check(CLI::ExistingFile)
+      ->capture_default_str();
+  soak->add_option("-o,--out", rel_out, "output folder")->capture_default_str();
+  soak->add_option("--hours", soak_opt.hours, "simulated hours")->check(CLI::Range(0.01, 1000.0))->capture_default_str();
+  soak->add_option("--seed", soak_opt.seed, "seed of the plant and the fault schedule")->capture_default_str();
+  soak->add_option("--fault-interval", soak_opt.mean_fault_interval_s, "mean gap between faults [s]")
+      ->check(CLI::Range(10.0, 1e6))
+      ->capture_default_str();
+
   auto* check = app.add_subcommand("check", "load and validate a scenario file, print its summary");
   check->add_option("scenario", scenario_path, "scenario file (TOML)")->required()->check(CLI::ExistingFile);
 
@@ -138,6 +162,32 @@ int main(int argc, char** argv) {
       ->capture_default_str();
 
   CLI11_PARSE(app, argc, argv);
+
+  if (campaign->parsed() || soak->parsed()) {
+    try {
+      const scenario::Scenario base = scenario::load_file(rel_base);
+      auto make = [] { return make_controller("firmware", "virtual"); };
+      if (campaign->parsed()) {
+        const auto res = field_run::run_campaign(base, t0, make);
+        field_run::write_campaign(res, rel_base, rel_out);
+        std::size_t failed = 0U;
+        for (const auto& r : res) {
+          failed += r.pass ? 0U : 1U;
+          std::cout << fmt::format("{:<26} {:<5} {}\n", r.c.name, r.pass ? "pass" : "FAIL", r.observed);
+        }
+        std::cout << fmt::format("{} of {} cases pass -> {}/campaign.md\n", res.size() - failed, res.size(), rel_out);
+        return failed == 0U ? 0 : 3;
+      }
+      const auto r = field_run::run_soak(base, soak_opt, make, nullptr);
+      field_run::write_soak(r, soak_opt, rel_out);
+      std::ifstream in(rel_out + "/soak.md");
+      std::cout << in.rdbuf();
+      return r.failures.empty() ? 0 : 3;
+    } catch (const std::exception& e) {
+      std::cerr << "field_run: error: " << e.what() << "\n";
+      return 1;
+    }
+  }
 
   if (audit->parsed()) {
     try {

@@ -82,19 +82,34 @@ RunResult run(const scenario::Scenario& sc, ControllerUnderTest& ctl, const RunO
   double tick_min = 1e300, tick_max = 0.0, tick_sum = 0.0;
   std::uint64_t last_progress = 0U;
   const auto wall0 = Clock::now();
+  bool has_plant_faults = false;
+  for (const auto& f : sc.faults) {
+    has_plant_faults = has_plant_faults || f.type == scenario::Fault::Type::GpsOutage ||
+                       f.type == scenario::Fault::Type::SteerSensorStuck ||
+                       f.type == scenario::Fault::Type::SteerSensorOffset;
+  }
   for (std::uint64_t k = 0; k < n_ticks; ++k) {
     const double t = static_cast<double>(k) * kTick;
+    // Plant-level faults; several faults of one type combine (any active one applies).
+    bool gps_blocked = false, stuck_t = false, stuck_i = false;
+    double offset_t = 0.0, offset_i = 0.0;
     for (const auto& f : sc.faults) {
-      const bool active = t >= f.start && t < f.start + f.duration;
-      switch (f.type) {
-        case scenario::Fault::Type::GpsOutage: plant.set_gps_blocked(active); break;
-        case scenario::Fault::Type::SteerSensorStuck: plant.set_steer_sensor_stuck(f.tractor, active); break;
-        case scenario::Fault::Type::SteerSensorOffset:
-          plant.set_extra_steer_offset(f.tractor, active ? f.offset : 0.0);
-          break;
-        case scenario::Fault::Type::GpsBurst: break;  // in the dropout schedule
-        default: break;  // applied at the firmware's boundaries by the firmware adapter
+      if (!(t >= f.start && t < f.start + f.duration)) {
+        continue;
       }
+      switch (f.type) {
+        case scenario::Fault::Type::GpsOutage: gps_blocked = true; break;
+        case scenario::Fault::Type::SteerSensorStuck: (f.tractor ? stuck_t : stuck_i) = true; break;
+        case scenario::Fault::Type::SteerSensorOffset: (f.tractor ? offset_t : offset_i) += f.offset; break;
+        default: break;  // gps_burst: in the dropout schedule; others: at the firmware's boundaries (adapter)
+      }
+    }
+    if (has_plant_faults) {
+      plant.set_gps_blocked(gps_blocked);
+      plant.set_steer_sensor_stuck(true, stuck_t);
+      plant.set_steer_sensor_stuck(false, stuck_i);
+      plant.set_extra_steer_offset(true, offset_t);
+      plant.set_extra_steer_offset(false, offset_i);
     }
     const plant::SensorFrame sens = plant.take_sensors();
     const plant::Truth& tr = plant.truth();

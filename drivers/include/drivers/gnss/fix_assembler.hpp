@@ -43,6 +43,8 @@ class FixAssembler {
   [[nodiscard]] GnssSample latest(std::uint64_t now_us) const noexcept;
   [[nodiscard]] const LocalFrame& frame() const noexcept { return frame_; }
   [[nodiscard]] std::uint32_t fixes() const noexcept { return sequence_; }
+  /// NMEA position messages repeating the current epoch's UTC time (ignored, not new fixes).
+  [[nodiscard]] std::uint32_t repeats() const noexcept { return repeats_; }
 
  private:
   ApplyResult publish(const GnssFix& f, std::uint64_t now_us) noexcept;
@@ -55,6 +57,7 @@ class FixAssembler {
   bool have_fix_ = false;
   std::uint64_t sample_time_us_ = 0U;
   std::uint32_t sequence_ = 0U;
+  std::uint32_t repeats_ = 0U;
   bool enu_valid_ = false;
   Enu enu_{};
   // Parts of an epoch that may arrive before its position message.

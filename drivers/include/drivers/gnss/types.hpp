@@ -89,11 +89,12 @@ struct GnssStats {
   std::uint32_t garbage_bytes = 0U;   ///< bytes discarded while searching for a frame start
   std::uint32_t ring_overflow = 0U;   ///< bytes lost because the ring buffer was full
   std::uint32_t fixes = 0U;           ///< fixes published by the driver
+  std::uint32_t repeated_epochs = 0U; ///< position messages repeating the last epoch (frozen stream)
 
   /// Sum of every fault counter (garbage bytes and unknown messages are not faults).
   [[nodiscard]] std::uint32_t faults() const noexcept {
     const ProtocolStats* const all[3] = {&nmea, &ubx, &sbf};  // NOLINT(cppcoreguidelines-avoid-c-arrays)
-    std::uint64_t sum = ring_overflow;
+    std::uint64_t sum = static_cast<std::uint64_t>(ring_overflow) + repeated_epochs;
     for (const ProtocolStats* p : all) {
       sum += static_cast<std::uint64_t>(p->checksum_errors) + p->truncated + p->overlong + p->bad_length +
              p->field_errors;

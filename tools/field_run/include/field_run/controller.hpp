@@ -48,6 +48,30 @@ struct ControllerReport {
   std::vector<std::string> notes;
 };
 
+/// Called around every call of the controller's own step (the firmware's App::tick), e.g. to
+/// arm an allocation guard over the control path alone.
+class TickProbe {
+ public:
+  virtual void before() = 0;
+  virtual void after() = 0;
+
+ protected:
+  TickProbe() = default;
+  ~TickProbe() = default;
+  TickProbe(const TickProbe&) = default;
+  TickProbe& operator=(const TickProbe&) = default;
+};
+
+/// The flight recorder as the adapter read it, record by record, while the run went on (so a
+/// run longer than the ring's capacity is still checked completely).
+struct RecorderTrace {
+  std::uint64_t records = 0U;        ///< records pushed by the firmware (size + overwritten)
+  std::uint64_t expected = 0U;       ///< 5 Hz frames the record task ran in
+  std::uint64_t read = 0U;           ///< records the adapter read before the ring overwrote them
+  std::uint64_t gaps = 0U;           ///< consecutive records not 200 ms apart
+  std::uint64_t digest = 0U;         ///< FNV-1a 64 over every record's packed bytes, in order
+};
+
 class ControllerUnderTest {
  public:
   virtual ~ControllerUnderTest() = default;
@@ -59,6 +83,10 @@ class ControllerUnderTest {
   [[nodiscard]] virtual ControllerReport report() const = 0;
   /// The controller's flight-recorder export after the run (empty if it has none).
   [[nodiscard]] virtual std::vector<std::uint8_t> flight_log() const { return {}; }
+  /// Install a probe (nullptr removes it); controllers without a control step ignore it.
+  virtual void set_tick_probe(TickProbe* probe) { static_cast<void>(probe); }
+  /// The recorder trace (all zero for controllers without a recorder).
+  [[nodiscard]] virtual RecorderTrace recorder_trace() const { return {}; }
 };
 
 /// The tools' own controller: fixed-gain GPS/odometry observer, pure pursuit for the tractor, a

@@ -1,0 +1,117 @@
+// The fault campaign and a short soak with the firmware in the closed loop (issue 9,
+// docs/rel.md). Deterministic (virtual clock); the checks are counts and modes, not wall time.
+#include "field_run/reliability.hpp"
+
+#include <gtest/gtest.h>
+
+#include "alloc_guard.hpp"
+
+namespace {
+
+using tt::field_run::ClockMode;
+
+std::unique_ptr<tt::field_run::ControllerUnderTest> make_fw() {
+  std::string why;
+  auto c = tt::field_run::make_firmware(why, ClockMode::Virtual);
+  EXPECT_TRUE(c != nullptr) << why;
+  return c;
+}
+
+tt::scenario::Scenario base() { return tt::scenario::load_file(TT_SCENARIO_DIR "/campaign/base.toml"); }
+
+TEST(FaultCampaign, EveryCaseMeetsItsExpectedResponse) {
+  const auto results = tt::field_run::run_campaign(base(), 20.0, make_fw);
+  ASSERT_GE(results.size(), 30U);
+  for (const auto& r : results) {
+    std::string why;
+    for (const auto& f : r.failures) {
+      why += f + "; ";
+    }
+    EXPECT_TRUE(r.pass) << r.c.name << ": " << why << " observed: " << r.observed;
+    // Every case read one flight-recorder record per 5 Hz cycle of the 60 s run.
+    EXPECT_EQ(r.counters.at("recorder_records_read"), 301.0) << r.c.name;
+    EXPECT_EQ(r.counters.at("bad_valve_commands"), 0.0) << r.c.name;
+  }
+}
+
+TEST(FaultCampaign, TheCheckerSeesAMissedExpectation) {
+  // Expectations that are wrong on purpose must fail: the checker is not vacuous.
+  std::vector<tt::field_run::CampaignCase> cases;
+  for (auto k : tt::field_run::campaign_cases(20.0)) {
+    if (k.name == "gps_burst_1s") {
+      k.mode = tt::field_run::FwMode::SafeStop;  // a 1 s burst only degrades
+      k.latched = true;
+      k.self_recovers = false;
+      cases.push_back(k);
+    }
+    if (k.name == "gps_jump_single") {
+      k.counter = "can_link_losses";  // not what counts a jump
+      cases.push_back(k);
+    }
+    if (k.name == "can_bus_off") {
+      k.within_s = 0.1;  // the CAN-lost stop takes 0.2 s
+      cases.push_back(k);
+    }
+  }
+  ASSERT_EQ(cases.size(), 3U);
+  const auto res = tt::field_run::run_cases(base(), 20.0, cases, make_fw);
+  ASSERT_EQ(res.size(), 3U);
+  for (const auto& r : res) {
+    EXPECT_FALSE(r.pass) << r.c.name;
+    EXPECT_FALSE(r.failures.empty()) << r.c.name;
+  }
+  EXPECT_NEAR(res[2].time_to_mode_s, 0.2, 0.05);
+}
+
+class CountingProbe final : public tt::field_run::TickProbe {
+ public:
+  void before() override { guard_ = std::make_unique<tt::test::AllocGuard>(); }
+  void after() override {
+    allocations += guard_->allocations();
+    guard_.reset();
+    ++ticks;
+  }
+  std::size_t allocations = 0U;
+  std::uint64_t ticks = 0U;
+
+ private:
+  std::unique_ptr<tt::test::AllocGuard> guard_;
+};
+
+TEST(Soak, HalfAnHourWithRandomFaultsKeepsEveryInvariant) {
+  tt::field_run::SoakOptions opt{};
+  opt.hours = 0.5;
+  opt.seed = 7U;
+  opt.mean_fault_interval_s = 120.0;
+  CountingProbe probe;
+  const auto r = tt::field_run::run_soak(base(), opt, make_fw, &probe);
+  for (const auto& f : r.failures) {
+    ADD_FAILURE() << f;
+  }
+  EXPECT_EQ(r.cycles, 9001U);  // 1800 s at 5 Hz, record task at t = 0
+  EXPECT_EQ(r.recorder.records, r.cycles);
+  EXPECT_EQ(r.recorder.read, r.cycles);  // more than the ring's 2048: read as they came
+  EXPECT_EQ(r.recorder.gaps, 0U);
+  EXPECT_GT(r.faults_scheduled, 5U);
+  EXPECT_EQ(r.bad_commands, 0U);
+  EXPECT_EQ(r.overruns, 0U);
+  EXPECT_GT(r.laps, 5.0);
+  EXPECT_EQ(probe.ticks, 180001U);
+  EXPECT_EQ(probe.allocations, 0U);  // App::tick allocates nothing, faults and all
+}
+
+TEST(Soak, SameSeedSameRecorderDigest) {
+  tt::field_run::SoakOptions opt{};
+  opt.hours = 0.1;
+  opt.seed = 3U;
+  opt.mean_fault_interval_s = 60.0;
+  const auto a = tt::field_run::run_soak(base(), opt, make_fw, nullptr);
+  const auto b = tt::field_run::run_soak(base(), opt, make_fw, nullptr);
+  EXPECT_EQ(a.recorder.digest, b.recorder.digest);
+  EXPECT_EQ(a.faults_scheduled, b.faults_scheduled);
+  opt.seed = 4U;
+  const auto c = tt::field_run::run_soak(base(), opt, make_fw, nullptr);
+  EXPECT_NE(a.recorder.digest, c.recorder.digest);
+}
+
+}  // namespace

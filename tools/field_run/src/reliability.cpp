@@ -1,0 +1,549 @@
+// Fault campaign and soak of the firmware in the closed loop (reliability.hpp, docs/rel.md).
+#include "field_run/reliability.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fmt/format.h>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <sys/stat.h>
+
+#include "field_run/output.hpp"
+#include "field_run/run.hpp"
+
+namespace tt::field_run {
+
+const char* to_string(FwMode m) {
+  switch (m) {
+    case FwMode::Init: return "INIT";
+    case FwMode::Standby: return "STANDBY";
+    case FwMode::Engaged: return "ENGAGED";
+    case FwMode::Degraded: return "DEGRADED";
+    case FwMode::SafeStop: return "SAFE_STOP";
+  }
+  return "?";
+}
+
+namespace {
+
+using FT = scenario::Fault::Type;
+
+scenario::Fault fault(FT type, double start, double duration) {
+  scenario::Fault f{};
+  f.type = type;
+  f.start = start;
+  f.duration = duration;
+  return f;
+}
+scenario::Fault with_what(scenario::Fault f, const std::string& what) {
+  f.what = what;
+  return f;
+}
+
+CampaignCase mode_case(std::string name, std::string injected, std::vector<scenario::Fault> f, FwMode m, double within,
+                       bool latched, bool self_recovers, std::string expected) {
+  CampaignCase c{};
+  c.name = std::move(name);
+  c.injected = std::move(injected);
+  c.faults = std::move(f);
+  c.mode = m;
+  c.within_s = within;
+  c.latched = latched;
+  c.self_recovers = self_recovers;
+  c.expected = std::move(expected);
+  return c;
+}
+CampaignCase counted_case(std::string name, std::string injected, std::vector<scenario::Fault> f, std::string counter,
+                          std::string expected) {
+  CampaignCase c{};
+  c.name = std::move(name);
+  c.injected = std::move(injected);
+  c.faults = std::move(f);
+  c.no_mode_change = true;
+  c.mode = FwMode::Engaged;
+  c.counter = std::move(counter);
+  c.expected = std::move(expected);
+  return c;
+}
+
+double fault_end(const CampaignCase& c) {
+  double e = 0.0;
+  for (const auto& f : c.faults) {
+    e = std::max(e, f.start + f.duration);
+  }
+  return e;
+}
+
+void ensure_dir(const std::string& dir) {
+  std::string acc;
+  for (std::size_t i = 0; i <= dir.size(); ++i) {
+    if (i == dir.size() || dir[i] == '/') {
+      if (!acc.empty()) {
+        ::mkdir(acc.c_str(), 0755);
+      }
+    }
+    if (i < dir.size()) {
+      acc += dir[i];
+    }
+  }
+}
+
+double counter(const ControllerReport& r, const std::string& name) {
+  const auto it = r.counters.find(name);
+  return it == r.counters.end() ? 0.0 : it->second;
+}
+
+long rss_kb() {
+  std::ifstream f("/proc/self/status");
+  std::string line;
+  while (std::getline(f, line)) {
+    if (line.rfind("VmRSS:", 0) == 0) {
+      return std::stol(line.substr(6));
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+
+std::vector<CampaignCase> campaign_cases(double t0) {
+  // Supervisor timeouts (firmware/supervisor.hpp SupervisorConfig defaults): GPS stale degrade
+  // 0.45 s / stop 1.5 s, no RTK stop 2 s, sensor fault stop 0.1 s, CAN lost degrade 0.05 s /
+  // stop 0.2 s, 3 failed solver cycles stop, 1 slip in 1 s degrades / 5 stop, recover hold 1 s.
+  // Detection adds at most one GNSS epoch (0.2 s) plus the 50 ms receiver latency.
+  using M = FwMode;
+  std::vector<CampaignCase> v;
+  v.push_back(counted_case("gps_single_dropout", "one epoch without a fix (GGA quality 0)",
+                           {fault(FT::GpsOutage, t0, 0.2)}, "gnss_driver_fixes_tractor",
+                           "no mode change (0.4 s gap < 0.45 s stale limit)"));
+  v.push_back(mode_case("gps_burst_1s", "GPS burst 1 s (5 epochs without a fix)", {fault(FT::GpsOutage, t0, 1.0)},
+                        M::Degraded, 0.7, false, true, "DEGRADED within 0.7 s (stale > 0.45 s), ENGAGED again by itself"));
+  for (const double d : {2.0, 5.0, 10.0}) {
+    v.push_back(mode_case(fmt::format("gps_burst_{:.0f}s", d), fmt::format("GPS burst {:.0f} s", d),
+                          {fault(FT::GpsOutage, t0, d)}, M::SafeStop, 1.8, true, false,
+                          "SAFE_STOP within 1.8 s (stale > 1.5 s), latched"));
+  }
+  v.push_back(mode_case("rtk_float_1s", "GGA quality 5 (RTK float) for 1 s",
+                        {with_what(fault(FT::GpsQuality, t0, 1.0), "float")}, M::Degraded, 0.3, false, true,
+                        "DEGRADED at the next fix (0.3 s), ENGAGED again by itself"));
+  v.push_back(mode_case("rtk_float_5s", "GGA quality 5 (RTK float) for 5 s",
+                        {with_what(fault(FT::GpsQuality, t0, 5.0), "float")}, M::SafeStop, 2.4, true, false,
+                        "DEGRADED, then SAFE_STOP within 2.4 s (no RTK > 2 s), latched"));
+  v.push_back(mode_case("rtk_single_5s", "GGA quality 1 (single point) for 5 s",
+                        {with_what(fault(FT::GpsQuality, t0, 5.0), "single")}, M::SafeStop, 2.4, true, false,
+                        "DEGRADED, then SAFE_STOP within 2.4 s (no RTK > 2 s), latched"));
+  {
+    auto j = fault(FT::GpsJump, t0, 0.2);
+    j.offset = 1.0;
+    v.push_back(counted_case("gps_jump_single", "one fix 1 m north of the truth (both antennas)", {j}, "gnss_glitches",
+                             "glitch gate rejects and counts it, no mode change"));
+    auto j2 = fault(FT::GpsJump, t0, 5.0);
+    j2.offset = 1.0;
+    v.push_back(mode_case("gps_jump_persistent", "every fix 1 m north for 5 s", {j2}, M::SafeStop, 1.8, true, false,
+                          "glitch gate rejects every fix -> stale -> SAFE_STOP within 1.8 s, latched"));
+  }
+  v.push_back(mode_case("gps_frozen", "the last GGA sentence repeated unchanged for 3 s",
+                        {fault(FT::GpsFrozen, t0, 3.0)}, M::SafeStop, 1.8, true, false,
+                        "no new epoch -> stale -> SAFE_STOP within 1.8 s, latched"));
+  {
+    auto g = fault(FT::UartGarbage, t0, 5.0);
+    g.bytes = 32U;
+    v.push_back(counted_case("uart_garbage", "32 random bytes before every sentence for 5 s", {g}, "gnss_garbage_bytes",
+                             "bytes discarded and counted, every intact sentence used, no mode change"));
+  }
+  v.push_back(counted_case("uart_truncated_single", "one epoch's sentences cut in half",
+                           {fault(FT::UartTruncated, t0, 0.2)}, "gnss_truncated",
+                           "truncation counted, one missed fix, no mode change"));
+  v.push_back(mode_case("uart_truncated_3s", "every sentence cut in half for 3 s", {fault(FT::UartTruncated, t0, 3.0)},
+                        M::SafeStop, 1.8, true, false, "no valid fix -> SAFE_STOP within 1.8 s, latched"));
+  v.push_back(mode_case("pot_open", "steering potentiometer open circuit (ADC 0 V) for 1 s",
+                        {with_what(fault(FT::SensorOpen, t0, 1.0), "steer")}, M::SafeStop, 0.15, true, false,
+                        "steer sensor fault: DEGRADED, SAFE_STOP within 0.15 s, latched"));
+  v.push_back(mode_case("pot_short", "steering potentiometer short to supply (ADC 5 V) for 1 s",
+                        {with_what(fault(FT::SensorShort, t0, 1.0), "steer")}, M::SafeStop, 0.15, true, false,
+                        "steer sensor fault: SAFE_STOP within 0.15 s, latched"));
+  v.push_back(mode_case("joint_open", "trailer joint sensor signal loss (ADC 0 V) for 1 s",
+                        {with_what(fault(FT::SensorOpen, t0, 1.0), "joint")}, M::SafeStop, 0.15, true, false,
+                        "joint sensor fault: SAFE_STOP within 0.15 s, latched"));
+  v.push_back(mode_case("hitch_short", "hitch sensor at the high rail (ADC 5 V) for 1 s",
+                        {with_what(fault(FT::SensorShort, t0, 1.0), "hitch")}, M::SafeStop, 0.15, true, false,
+                        "hitch sensor fault: SAFE_STOP within 0.15 s, latched"));
+  {
+    auto s = fault(FT::SteerSensorStuck, t0, 10.0);
+    s.tractor = false;
+    v.push_back(counted_case("joint_stuck", "trailer joint sensor frozen for 10 s (joint resting at its limit)", {s},
+                             "est_ctrl_cycles",
+                             "not observable at rest: the driver's stuck check is armed only while the joint valve is "
+                             "driven beyond half scale for 1.5 s; no mode change, commands bounded (gap, docs/rel.md)"));
+    auto o = fault(FT::SteerSensorOffset, t0, 10.0);
+    o.offset = 2.0 * 3.14159265358979 / 180.0;
+    v.push_back(counted_case("steer_offset", "+2 deg zero offset on the steering potentiometer for 10 s", {o},
+                             "est_ctrl_cycles",
+                             "not observable by a range check: no mode change, commands bounded (the trim absorbs it)"));
+  }
+  v.push_back(mode_case("can_tx_full", "CAN transmit queue stops draining for 2 s", {fault(FT::CanTxFull, t0, 2.0)},
+                        M::SafeStop, 0.8, true, false,
+                        "transmit fault: DEGRADED, link lost -> CAN lost > 0.2 s -> SAFE_STOP within 0.8 s, latched"));
+  v.push_back(mode_case("can_bus_off", "CAN controller bus-off for 2 s", {fault(FT::CanBusOff, t0, 2.0)}, M::SafeStop,
+                        0.3, true, false, "bus-off: DEGRADED, no Machine Info > 0.2 s -> SAFE_STOP within 0.3 s, latched"));
+  v.push_back(mode_case("can_info_stop", "the valve stops sending Guidance Machine Info for 2 s",
+                        {fault(FT::CanInfoStop, t0, 2.0)}, M::SafeStop, 0.3, true, false,
+                        "CAN lost: DEGRADED at 0.05 s, SAFE_STOP within 0.3 s, latched"));
+  v.push_back(counted_case("can_foreign_source",
+                           "Machine Info (not ready, reset requested) from source 0x20 every 10 ms for 5 s",
+                           {fault(FT::CanForeignSource, t0, 5.0)}, "can_unexpected_source",
+                           "frames counted and ignored (source filter), no mode change"));
+  v.push_back(mode_case("valve_disengage", "operator override at the valve (valve requests a reset)",
+                        {fault(FT::ValveDisengage, t0, 0.1)}, M::Standby, 0.1, false, false,
+                        "hand-back: STANDBY within 0.1 s, the operator re-engages"));
+  v.push_back(mode_case("nan_steer_single", "NaN steering angle for 50 ms",
+                        {with_what(fault(FT::MeasNonFinite, t0, 0.05), "steer")}, M::Degraded, 0.02, false, true,
+                        "sample rejected and counted: DEGRADED (< 0.1 s, no stop), ENGAGED again by itself"));
+  v.push_back(mode_case("nan_steer", "NaN steering angle for 1 s",
+                        {with_what(fault(FT::MeasNonFinite, t0, 1.0), "steer")}, M::SafeStop, 0.15, true, false,
+                        "steer sensor fault > 0.1 s: SAFE_STOP within 0.15 s, latched"));
+  {
+    auto f = with_what(fault(FT::MeasNonFinite, t0, 1.0), "speed");
+    f.inf = true;
+    v.push_back(mode_case("inf_speed", "+Inf wheel speed for 1 s", {f}, M::SafeStop, 0.15, true, false,
+                          "speed sensor fault > 0.1 s: SAFE_STOP within 0.15 s, latched"));
+  }
+  v.push_back(counted_case("nan_gnss_single", "NaN tractor east coordinate for one epoch",
+                           {with_what(fault(FT::MeasNonFinite, t0, 0.2), "gnss")}, "sensor_faults_gnss",
+                           "fix rejected and counted, no mode change"));
+  v.push_back(mode_case("nmpc_no_converge_single", "CeNMPC reports its iteration cap for one 5 Hz cycle",
+                        {with_what(fault(FT::SolverNoConverge, t0, 0.2), "nmpc")}, M::Degraded, 0.25, false, true,
+                        "fallback (held plan): DEGRADED within 0.25 s, ENGAGED again by itself"));
+  v.push_back(mode_case("nmpc_no_converge", "CeNMPC reports its iteration cap for 2 s",
+                        {with_what(fault(FT::SolverNoConverge, t0, 2.0), "nmpc")}, M::SafeStop, 0.65, true, false,
+                        "3 consecutive fallbacks: SAFE_STOP within 0.65 s, latched"));
+  v.push_back(mode_case("nmhe_no_converge", "NMHE reports its iteration cap for 2 s",
+                        {with_what(fault(FT::SolverNoConverge, t0, 2.0), "mhe")}, M::SafeStop, 0.65, true, false,
+                        "estimator fault, 3 consecutive fallbacks: SAFE_STOP within 0.65 s, latched"));
+  {
+    auto o = fault(FT::TaskOverrun, t0, 0.2);
+    o.overrun = 0.015;
+    v.push_back(mode_case("overrun_single", "one 5 Hz feedback 15 ms too long", {o}, M::Degraded, 0.25, false, true,
+                          "slip counted: DEGRADED within 0.25 s, ENGAGED again by itself"));
+    auto o2 = fault(FT::TaskOverrun, t0, 3.0);
+    o2.overrun = 0.015;
+    v.push_back(mode_case("overrun_persistent", "every 5 Hz feedback 15 ms too long for 3 s", {o2}, M::SafeStop, 1.2,
+                          true, false, "5 slips in 1 s: SAFE_STOP within 1.2 s, latched"));
+  }
+  return v;
+}
+
+std::vector<CaseResult> run_campaign(const scenario::Scenario& base, double t0,
+                                     const std::function<std::unique_ptr<ControllerUnderTest>()>& make) {
+  return run_cases(base, t0, campaign_cases(t0), make);
+}
+
+std::vector<CaseResult> run_cases(const scenario::Scenario& base, double t0, const std::vector<CampaignCase>& cases,
+                                  const std::function<std::unique_ptr<ControllerUnderTest>()>& make) {
+  if (base.controller.type != "firmware" || !base.controller.can_bus || base.controller.operator_model != "auto") {
+    throw std::runtime_error("campaign: the base scenario must use the firmware with can_bus = true and operator = \"auto\"");
+  }
+  std::vector<CaseResult> out;
+  for (const CampaignCase& c : cases) {
+    scenario::Scenario sc = base;
+    sc.faults = c.faults;
+    sc.name = base.name + "/" + c.name;
+    auto ctl = make();
+    RunOptions opt{};
+    opt.record = true;
+    const RunResult r = run(sc, *ctl, opt);
+    CaseResult res{};
+    res.c = c;
+    res.counters = r.controller.counters;
+    const double end = fault_end(c);
+    auto mode_at = [](const Row& row) { return static_cast<FwMode>(row.tel.mode); };
+    // Preconditions: engaged when the fault starts.
+    const Row* before = nullptr;
+    for (const Row& row : r.rows) {
+      if (row.t < t0 - 1e-9) {
+        before = &row;
+      }
+    }
+    if (before == nullptr || mode_at(*before) != FwMode::Engaged) {
+      res.failures.push_back("not ENGAGED when the fault started");
+    }
+    // The mode sequence after the fault start.
+    std::string seq;
+    FwMode last = before != nullptr ? mode_at(*before) : FwMode::Init;
+    double reached = -1.0, left_stop = -1.0;
+    FwMode after_stop = FwMode::Init;
+    bool engaged_again = false, changed_in_window = false;
+    for (const Row& row : r.rows) {
+      if (row.t < t0 - 1e-9) {
+        continue;
+      }
+      const FwMode m = mode_at(row);
+      if (m != last) {
+        seq += fmt::format("{}{} at +{:.2f} s", seq.empty() ? "" : ", ", to_string(m), row.t - t0);
+        if (last == FwMode::SafeStop && left_stop < 0.0 && reached >= 0.0) {
+          left_stop = row.t - t0;
+          after_stop = m;
+        }
+        last = m;
+      }
+      if (reached < 0.0 && m == c.mode && !c.no_mode_change) {
+        reached = row.t - t0;
+      }
+      if (c.no_mode_change && row.t <= end + 2.0 && m != FwMode::Engaged) {
+        changed_in_window = true;
+      }
+      if (reached >= 0.0 && m == FwMode::Engaged && row.t - t0 > reached) {
+        engaged_again = true;
+      }
+    }
+    res.time_to_mode_s = reached;
+    const double resets = counter(r.controller, "operator_resets");
+    if (c.no_mode_change) {
+      if (changed_in_window) {
+        res.failures.push_back("mode changed: " + seq);
+      }
+      if (!c.counter.empty() && !(counter(r.controller, c.counter) >= 1.0)) {
+        res.failures.push_back("counter " + c.counter + " did not count the fault");
+      }
+    } else {
+      if (reached < 0.0) {
+        res.failures.push_back(fmt::format("{} not reached", to_string(c.mode)));
+      } else if (reached > c.within_s + 1e-9) {
+        res.failures.push_back(fmt::format("{} after {:.2f} s > {:.2f} s", to_string(c.mode), reached, c.within_s));
+      }
+      if (c.latched && reached >= 0.0) {
+        // Only the operator's reset leaves SAFE_STOP (to STANDBY), not before operator_reset_s.
+        if (left_stop < 0.0) {
+          res.failures.push_back("SAFE_STOP never left (operator reset had no effect)");
+        } else if (after_stop != FwMode::Standby || left_stop - reached < base.controller.operator_reset_s - 0.011) {
+          res.failures.push_back(fmt::format("left SAFE_STOP to {} after {:.2f} s without the operator",
+                                             to_string(after_stop), left_stop - reached));
+        }
+        if (resets < 1.0) {
+          res.failures.push_back("no operator reset recorded");
+        }
+      }
+      if (c.self_recovers && (!engaged_again || resets > 0.0)) {
+        res.failures.push_back("did not return to ENGAGED by itself");
+      }
+      if ((c.latched || c.mode == FwMode::Standby) && !engaged_again) {
+        res.failures.push_back("not ENGAGED again after the operator's reset / re-engage");
+      }
+    }
+    // Every case: valve commands, recorder.
+    if (counter(r.controller, "bad_valve_commands") != 0.0) {
+      res.failures.push_back("non-finite or out-of-bound valve command");
+    }
+    const double pushed = counter(r.controller, "recorder_records_pushed");
+    if (pushed != counter(r.controller, "recorder_records_expected") || pushed != counter(r.controller, "recorder_records_read") ||
+        counter(r.controller, "recorder_gaps") != 0.0 || counter(r.controller, "recorder_dropped") != 0.0) {
+      res.failures.push_back("flight recorder lost records");
+    }
+    res.observed = seq.empty() ? "no mode change" : seq;
+    if (!c.counter.empty()) {
+      res.observed += fmt::format("; {} = {:.0f}", c.counter, counter(r.controller, c.counter));
+    }
+    res.observed += fmt::format("; records {:.0f}/{:.0f}", pushed, counter(r.controller, "recorder_records_expected"));
+    res.pass = res.failures.empty();
+    out.push_back(res);
+  }
+  return out;
+}
+
+void write_campaign(const std::vector<CaseResult>& results, const std::string& base_file, const std::string& dir) {
+  ensure_dir(dir);
+  std::size_t passed = 0U;
+  nlohmann::json j = nlohmann::json::array();
+  std::string md = fmt::format(
+      "# Fault campaign\n\nBase scenario `{}`; one run per case, the fault starting at t0; times are from t0. "
+      "Every case also requires: no non-finite or out-of-bound command at a valve, one flight-recorder "
+      "record per 5 Hz cycle with none dropped; latched cases: SAFE_STOP left only by the operator's reset, "
+      "then ENGAGED again after the re-engage.\n\n"
+      "| case | injected fault | expected response | observed response | time to mode [s] | result |\n"
+      "| --- | --- | --- | --- | --- | --- |\n",
+      base_file);
+  for (const auto& r : results) {
+    passed += r.pass ? 1U : 0U;
+    std::string res = r.pass ? "pass" : "**FAIL**: ";
+    for (std::size_t i = 0; i < r.failures.size(); ++i) {
+      res += (i > 0 ? "; " : "") + r.failures[i];
+    }
+    md += fmt::format("| {} | {} | {} | {} | {} | {} |\n", r.c.name, r.c.injected, r.c.expected, r.observed,
+                      r.time_to_mode_s >= 0.0 ? fmt::format("{:.2f}", r.time_to_mode_s) : std::string("-"), res);
+    j.push_back({{"case", r.c.name},
+                 {"injected", r.c.injected},
+                 {"expected", r.c.expected},
+                 {"observed", r.observed},
+                 {"time_to_mode_s", r.time_to_mode_s},
+                 {"pass", r.pass},
+                 {"failures", r.failures},
+                 {"counters", r.counters}});
+  }
+  md += fmt::format("\n{} of {} cases pass.\n", passed, results.size());
+  std::ofstream(dir + "/campaign.md") << md;
+  std::ofstream f(dir + "/campaign.json");
+  f << nlohmann::json{{"base", base_file}, {"passed", passed}, {"cases", j}}.dump(2) << "\n";
+  if (!f) {
+    throw std::runtime_error("cannot write " + dir + "/campaign.json");
+  }
+}
+
+SoakResult run_soak(const scenario::Scenario& base, const SoakOptions& opt,
+                    const std::function<std::unique_ptr<ControllerUnderTest>()>& make, TickProbe* probe) {
+  if (base.controller.type != "firmware" || !base.controller.can_bus || base.controller.operator_model != "auto") {
+    throw std::runtime_error("soak: the base scenario must use the firmware with can_bus = true and operator = \"auto\"");
+  }
+  if (!base.course.closed()) {
+    throw std::runtime_error("soak: the course must be closed (laps)");
+  }
+  SoakResult res{};
+  scenario::Scenario sc = base;
+  sc.duration = opt.hours * 3600.0;
+  sc.seed = opt.seed;
+  sc.random_dropouts = 0U;
+  sc.faults.clear();
+  // Random fault schedule: exponential gaps, type and duration drawn per fault (seeded).
+  std::uint64_t x = opt.seed * 0x9E3779B97F4A7C15ULL + 0x50A4ULL;
+  auto next = [&x]() {
+    std::uint64_t z = (x += 0x9E3779B97F4A7C15ULL);
+    z = (z ^ (z >> 30U)) * 0xBF58476D1CE4E5B9ULL;
+    z = (z ^ (z >> 27U)) * 0x94D049BB133111EBULL;
+    return static_cast<double>((z ^ (z >> 31U)) >> 11U) * (1.0 / 9007199254740992.0);
+  };
+  const std::vector<CampaignCase> kinds = campaign_cases(0.0);
+  double t = 30.0;
+  while (true) {
+    t += -std::log(1.0 - next()) * opt.mean_fault_interval_s;
+    if (t > sc.duration - 60.0) {
+      break;
+    }
+    const auto& k = kinds[static_cast<std::size_t>(next() * static_cast<double>(kinds.size())) % kinds.size()];
+    const double scale = 0.5 + next();  // 0.5 .. 1.5 of the campaign's duration
+    for (scenario::Fault f : k.faults) {
+      if (f.type == FT::TaskOverrun) {
+        continue;  // the soak checks that nothing overruns; injected overruns are the campaign's
+      }
+      f.start += t;
+      f.duration = std::max(0.05, f.duration * scale);
+      sc.faults.push_back(f);
+      ++res.faults_by_type[k.name];
+      ++res.faults_scheduled;
+    }
+  }
+  auto ctl = make();
+  ctl->set_tick_probe(probe);
+  RunOptions ro{};
+  ro.record = false;
+  bool first = true;
+  ro.progress = [&](double) {
+    if (first) {
+      res.rss_after_init_kb = rss_kb();
+      first = false;
+    }
+  };
+  const auto w0 = std::chrono::steady_clock::now();
+  const RunResult r = run(sc, *ctl, ro);
+  res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+  res.rss_end_kb = rss_kb();
+  ctl->set_tick_probe(nullptr);
+  res.simulated_s = sc.duration;
+  res.recorder = ctl->recorder_trace();
+  res.counters = r.controller.counters;
+  res.cycles = res.recorder.expected;
+  res.bad_commands = static_cast<std::uint64_t>(counter(r.controller, "bad_valve_commands"));
+  res.overruns = static_cast<std::uint64_t>(counter(r.controller, "cycle_slips_total"));
+  res.non_finite = static_cast<std::uint64_t>(counter(r.controller, "non_finite_replaced"));
+  res.laps = r.metrics.laps;
+  res.safe_stops = static_cast<std::uint64_t>(counter(r.controller, "operator_resets"));
+  const double ticks = counter(r.controller, "scheduler_ticks");
+  res.engaged_fraction = ticks > 0.0 ? 1.0 - counter(r.controller, "safe_stop_ticks") / ticks : 0.0;
+  if (res.bad_commands != 0U) {
+    res.failures.push_back("non-finite or out-of-bound valve commands");
+  }
+  if (res.overruns != 0U || counter(r.controller, "missed_ticks") != 0.0) {
+    res.failures.push_back("cycle slips / missed ticks");
+  }
+  if (res.recorder.records != res.recorder.expected || res.recorder.read != res.recorder.records ||
+      res.recorder.gaps != 0U) {
+    res.failures.push_back("flight-recorder records lost");
+  }
+  return res;
+}
+
+void write_soak(const SoakResult& r, const SoakOptions& opt, const std::string& dir) {
+  ensure_dir(dir);
+  // uint32 counters: value and time to wrap at the soak's rate.
+  const std::vector<std::string> u32 = {
+      "sensor_faults_steer", "sensor_faults_joint", "sensor_faults_hitch", "sensor_faults_speed", "sensor_faults_gnss",
+      "gnss_glitches", "gnss_reanchors", "solver_fallbacks", "non_finite_replaced", "cycle_slips_total", "missed_ticks",
+      "supervisor_transitions", "gnss_driver_fixes_tractor", "gnss_checksum_errors", "gnss_garbage_bytes",
+      "angle_sensor_valid_samples", "can_info_frames", "can_frames_rx", "can_unexpected_source", "can_tx_refused",
+      "valve_commands", "est_ctrl_cycles"};
+  nlohmann::json cj = nlohmann::json::object();
+  std::string rows;
+  const double hours = r.simulated_s / 3600.0;
+  for (const auto& name : u32) {
+    const auto it = r.counters.find(name);
+    if (it == r.counters.end()) {
+      continue;
+    }
+    const double per_h = hours > 0.0 ? it->second / hours : 0.0;
+    const double wrap_h = per_h > 0.0 ? 4294967295.0 / per_h : -1.0;
+    cj[name] = {{"value", it->second}, {"per_hour", per_h}, {"hours_to_wrap", wrap_h}};
+    rows += fmt::format("| {} | {:.0f} | {:.1f} | {} |\n", name, it->second, per_h,
+                        wrap_h > 0.0 ? fmt::format("{:.3g} h ({:.3g} years)", wrap_h, wrap_h / 8766.0)
+                                     : std::string("never (0)"));
+  }
+  std::string faults;
+  for (const auto& [k, n] : r.faults_by_type) {
+    faults += fmt::format("{}{} x{}", faults.empty() ? "" : ", ", k, n);
+  }
+  const std::string md = fmt::format(
+      "# Soak\n\n{:.1f} h simulated ({} 5 Hz cycles) in {:.0f} s wall, seed {}, {} faults scheduled "
+      "(mean gap {:.0f} s): {}.\n\n"
+      "| check | value |\n| --- | --- |\n"
+      "| result | {} |\n| laps | {:.1f} |\n| flight-recorder records pushed / read / expected / gaps | {} / {} / {} / {} |\n"
+      "| recorder digest (FNV-1a 64 of every record) | {:016x} |\n| non-finite or out-of-bound valve commands | {} |\n"
+      "| cycle slips (budget overruns) / missed ticks | {} / {:.0f} |\n| non-finite solver outputs replaced | {} |\n"
+      "| SAFE_STOPs reset by the operator | {} |\n| time not in SAFE_STOP | {:.1f} % |\n"
+      "| RSS after start / at the end | {} kB / {} kB |\n\n"
+      "uint32 counters (firmware, drivers) at the end and their headroom:\n\n"
+      "| counter | value | per hour | time to wrap |\n| --- | --- | --- | --- |\n{}",
+      hours, r.cycles, r.wall_s, opt.seed, r.faults_scheduled, opt.mean_fault_interval_s, faults,
+      r.failures.empty() ? std::string("pass") : "FAIL: " + fmt::format("{}", fmt::join(r.failures, "; ")), r.laps,
+      r.recorder.records, r.recorder.read, r.recorder.expected, r.recorder.gaps, r.recorder.digest, r.bad_commands,
+      r.overruns, r.counters.count("missed_ticks") ? r.counters.at("missed_ticks") : 0.0, r.non_finite, r.safe_stops,
+      100.0 * r.engaged_fraction, r.rss_after_init_kb, r.rss_end_kb, rows);
+  std::ofstream(dir + "/soak.md") << md;
+  std::ofstream f(dir + "/soak.json");
+  f << nlohmann::json{{"hours", hours},
+                      {"seed", opt.seed},
+                      {"cycles", r.cycles},
+                      {"wall_s", r.wall_s},
+                      {"faults_scheduled", r.faults_scheduled},
+                      {"faults_by_type", r.faults_by_type},
+                      {"recorder",
+                       {{"pushed", r.recorder.records},
+                        {"read", r.recorder.read},
+                        {"expected", r.recorder.expected},
+                        {"gaps", r.recorder.gaps},
+                        {"digest", fmt::format("{:016x}", r.recorder.digest)}}},
+                      {"bad_commands", r.bad_commands},
+                      {"overruns", r.overruns},
+                      {"non_finite_replaced", r.non_finite},
+                      {"safe_stops_reset", r.safe_stops},
+                      {"laps", r.laps},
+                      {"rss_kb", {r.rss_after_init_kb, r.rss_end_kb}},
+                      {"counters", cj},
+                      {"pass", r.failures.empty()},
+                      {"failures", r.failures}}
+              .dump(2)
+       << "\n";
+  if (!f) {
+    throw std::runtime_error("cannot write " + dir + "/soak.json");
+  }
+}
+
+}  // namespace tt::field_run
