@@ -369,6 +369,21 @@ def md_to_html(md):
     return "\n".join(out)
 
 
+def reliability_sections(report_dir):
+    """Fault campaign and soak (issue 9, docs/rel.md): their Markdown tables, if the folder has
+    them (`field_run campaign -o DIR`, `field_run soak -o DIR`)."""
+    md = []
+    for name in ("campaign.md", "soak.md"):
+        path = os.path.join(report_dir, name)
+        if os.path.exists(path):
+            with open(path) as f:
+                lines = f.read().splitlines()
+            if lines and lines[0].startswith("# "):
+                lines[0] = "#" + lines[0]
+            md += lines + [""]
+    return md
+
+
 def build(report_dir):
     cpath = os.path.join(report_dir, "compare.json")
     if os.path.exists(cpath):
@@ -413,6 +428,7 @@ def build(report_dir):
     for k, r in runs:
         if r is not main:
             md += [f"### Timing audit, {LABEL.get(k, k)}", "", timing_table(r), ""]
+    md += reliability_sections(report_dir)
     text = "\n".join(md)
     md_text = text
     html_text = text
