@@ -1,5 +1,7 @@
 #include "firmware/app.hpp"
 
+#include <array>
+
 namespace tt::fw {
 
 // The schedule. Order inside a frame = table order. Budgets: see docs/fw.md (measured).
@@ -88,6 +90,10 @@ InitStatus App::init_common(const AppConfig& cfg, const perf::CycleClock& clock)
   last_gnss_us_ = 0U;
   gnss_seen_ = false;
   rtk_fixed_ = false;
+  gate_anchored_ = false;
+  gate_t_us_ = 0U;
+  gate_t_ = GateTrack{};
+  gate_i_ = GateTrack{};
   ref_ = SteeringRefMsg{};
   delay_pending_seq_ = 0U;
   for (std::uint32_t& b : slip_window_) {
@@ -109,6 +115,14 @@ InitStatus App::init_common(const AppConfig& cfg, const perf::CycleClock& clock)
       !(cfg.guidance.cruise_speed_mps <= cfg.est_ctrl.v_max_mps) || !(cfg.guidance.degraded_speed_mps >= 0.0F) ||
       !finite(cfg.guidance.lookahead_m) || !(cfg.guidance.min_speed_mps > 0.0F) || cfg.est_ctrl.max_hold_cycles == 0U ||
       cfg.est_ctrl.max_hold_cycles >= static_cast<std::uint32_t>(kN) || cfg.gnss_phase_ticks >= kHyperPeriodTicks) {
+    return InitStatus::kBadConfig;
+  }
+  const SensorLimits& sl = cfg.sensors;
+  if (!(sl.gnss_sigma_m >= 0.0F) || !(sl.gnss_sigma_m < 10.0F) || !(sl.gnss_gate_sigmas > 0.0F) ||
+      !(sl.gnss_gate_sigmas < 100.0F) || !(sl.gnss_gate_speed_factor >= 1.0F) || !(sl.gnss_gate_speed_factor < 10.0F) ||
+      !(sl.gnss_gate_speed_margin_mps >= 0.0F) || !(sl.gnss_gate_speed_margin_mps < 10.0F) ||
+      !(sl.gnss_gate_track_frac >= 0.0F) || !(sl.gnss_gate_track_frac < 10.0F) || !(sl.gnss_gate_heading_m > 0.0F) ||
+      sl.gnss_gate_anchor_us == 0U) {
     return InitStatus::kBadConfig;
   }
   constexpr double kDt = 1.0 / static_cast<double>(kBaseTickHz);
@@ -215,6 +229,12 @@ void App::task_sense(App& a, std::uint64_t now_us) noexcept {
       g.tractor_valid = false;
       g.trailer_valid = false;
     }
+    if (g.tractor_valid && g.trailer_valid && g.quality != FixQuality::kNone &&
+        !a.gnss_gate(g, sp.speed_valid ? sp.v_mps : L.v_max_mps)) {
+      ++a.tel_.sensor_faults.gnss_glitch;
+      g.tractor_valid = false;
+      g.trailer_valid = false;
+    }
     if (g.tractor_valid && g.trailer_valid && g.quality != FixQuality::kNone) {
       a.last_gnss_us_ = g.t_us;
       a.gnss_seen_ = true;
@@ -223,6 +243,76 @@ void App::task_sense(App& a, std::uint64_t now_us) noexcept {
     a.snap_.gnss = g;
   }
   a.sensor_faults_ = f;
+}
+
+namespace {
+Real sqrt_r(Real v) noexcept {
+  // Newton iterations for the square root (no libm dependence; v >= 0, bounded loop).
+  if (!(v > 0.0F)) {
+    return 0.0F;
+  }
+  Real r = v > 1.0F ? v : 1.0F;
+  for (int i = 0; i < 20; ++i) {
+    r = 0.5F * (r + v / r);
+  }
+  return r;
+}
+}  // namespace
+
+bool App::gnss_gate(const GnssSample& g, Real v_mps) noexcept {
+  const SensorLimits& L = cfg_.sensors;
+  const std::array<Real, 2> xs{g.x_t_m, g.x_i_m};
+  const std::array<Real, 2> ys{g.y_t_m, g.y_i_m};
+  const std::array<GateTrack*, 2> tr{&gate_t_, &gate_i_};
+  if (gate_anchored_ && g.t_us >= gate_t_us_ && g.t_us - gate_t_us_ <= L.gnss_gate_anchor_us) {
+    const Real dt = static_cast<Real>(g.t_us - gate_t_us_) * 1.0e-6F;
+    // Both the fix and the anchor carry the receiver noise: sqrt(2) sigma per axis.
+    constexpr Real kSqrt2 = 1.41421356F;
+    const Real noise = L.gnss_gate_sigmas * kSqrt2 * L.gnss_sigma_m;
+    for (std::size_t k = 0U; k < 2U; ++k) {
+      const GateTrack& t = *tr[k];
+      Real px = t.x;
+      Real py = t.y;
+      Real travel = (abs_r(v_mps) * L.gnss_gate_speed_factor + L.gnss_gate_speed_margin_mps) * dt;
+      if (t.dir_valid) {
+        px += t.ux * v_mps * dt;
+        py += t.uy * v_mps * dt;
+        travel = (abs_r(v_mps) * L.gnss_gate_track_frac + L.gnss_gate_speed_margin_mps) * dt;
+      }
+      const Real lim = noise + travel;
+      const Real dx = xs[k] - px;
+      const Real dy = ys[k] - py;
+      if (dx * dx + dy * dy > lim * lim) {
+        return false;
+      }
+    }
+  } else if (gate_anchored_) {
+    ++tel_.sensor_faults.gnss_reanchor;
+    gate_t_.dir_valid = false;
+    gate_i_.dir_valid = false;
+  }
+  for (std::size_t k = 0U; k < 2U; ++k) {
+    GateTrack& t = *tr[k];
+    if (!gate_anchored_) {
+      t.ref_x = xs[k];
+      t.ref_y = ys[k];
+    }
+    t.x = xs[k];
+    t.y = ys[k];
+    const Real hx = t.x - t.ref_x;
+    const Real hy = t.y - t.ref_y;
+    const Real d = sqrt_r(hx * hx + hy * hy);
+    if (d >= L.gnss_gate_heading_m) {
+      t.ux = hx / d;
+      t.uy = hy / d;
+      t.dir_valid = true;
+      t.ref_x = t.x;
+      t.ref_y = t.y;
+    }
+  }
+  gate_anchored_ = true;
+  gate_t_us_ = g.t_us;
+  return true;
 }
 
 void App::task_supervise(App& a, std::uint64_t now_us) noexcept {

@@ -73,6 +73,8 @@ struct SensorFaultCounters {
   std::uint32_t hitch = 0U;
   std::uint32_t speed = 0U;
   std::uint32_t gnss = 0U;
+  std::uint32_t gnss_glitch = 0U;   ///< fixes rejected by the glitch gate (position jump)
+  std::uint32_t gnss_reanchor = 0U; ///< glitch-gate re-anchors after gnss_gate_anchor_us without an accepted fix
 };
 
 /// Everything a status display or the simulator reads.
@@ -133,6 +135,10 @@ class App {
   /// The built-in solvers (valid after init(cfg, clock)); for telemetry and timing reports.
   [[nodiscard]] const MheAdapter& builtin_mhe() const noexcept { return mhe_; }
   [[nodiscard]] const NmpcAdapter& builtin_nmpc() const noexcept { return nmpc_; }
+  /// Mutable access for wrappers bound with init(cfg, clock, est, ctrl) after init(cfg, clock)
+  /// (the simulator's solver fault injection delegates to the built-in solvers).
+  [[nodiscard]] MheAdapter& builtin_mhe() noexcept { return mhe_; }
+  [[nodiscard]] NmpcAdapter& builtin_nmpc() noexcept { return nmpc_; }
 
   /// Restart the per-task timing statistics and the delay statistics (after start-up).
   void reset_timing_stats() noexcept {
@@ -156,6 +162,8 @@ class App {
     return sup_.mode() == Mode::kEngaged || sup_.mode() == Mode::kDegraded;
   }
   void on_mode_change(Mode from, Mode to) noexcept;
+  /// Glitch gate of a fix with both antennas valid: true = plausible (gate updated).
+  [[nodiscard]] bool gnss_gate(const GnssSample& g, Real v_mps) noexcept;
   [[nodiscard]] std::uint64_t now_within_frame_us(std::uint64_t now_us) const noexcept;
 
   AppConfig cfg_{};
@@ -179,6 +187,14 @@ class App {
   std::uint64_t last_gnss_us_ = 0U;
   bool gnss_seen_ = false;
   bool rtk_fixed_ = false;
+  bool gate_anchored_ = false;       ///< glitch gate has an accepted fix to compare with
+  std::uint64_t gate_t_us_ = 0U;     ///< time of the gate's accepted fix
+  /// Per antenna: last accepted fix, track-direction reference point and unit vector.
+  struct GateTrack {
+    Real x = 0.0F, y = 0.0F, ref_x = 0.0F, ref_y = 0.0F, ux = 0.0F, uy = 0.0F;
+    bool dir_valid = false;
+  };
+  GateTrack gate_t_{}, gate_i_{};
   bool init_ok_ = false;
   SteeringRefMsg ref_{};             ///< reference the loops track
   std::uint32_t delay_pending_seq_ = 0U;

@@ -10,3 +10,8 @@ endif()
 if(TARGET tt::firmware AND EXISTS ${PROJECT_SOURCE_DIR}/firmware/include/firmware/recorder.hpp)
   tt_add_gtest(test_tools_field_run_pil_audit SOURCES pil_audit_test.cpp LIBS tt::field_run tt::firmware)
 endif()
+# Issue 9: the fault campaign and a short soak (about 15 s in host-debug together: label long).
+if(TARGET tt::firmware AND EXISTS ${PROJECT_SOURCE_DIR}/firmware/include/firmware/app.hpp)
+  tt_add_gtest(test_tools_field_run_reliability SOURCES reliability_test.cpp LIBS tt::field_run LABELS long)
+  target_compile_definitions(test_tools_field_run_reliability PRIVATE TT_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+endif()
