@@ -154,6 +154,17 @@ void apply_ctl_tuning(const scenario::Scenario& sc, fw::AppConfig& cfg) {
   //    references and the CeNMPC and converts the published reference back.
   cfg.mhe.estimate_steer_bias = true;
   cfg.est_ctrl.steer_bias_from_estimator = true;
+  // 7. NMHE weights for this sensor set (measured by the seed sweeps of docs/ctl.md 7.3): the
+  //    articulation pseudo-measurement theta - psi = beta + delta_i at 4 deg instead of 1 deg
+  //    (its residual carries the joint sensor's zero offset and 1 deg steps, and the NMHE's
+  //    theta is the course angle, which differs from the heading by the crab angle), and the
+  //    GPS positions at 2.5 cm instead of the paper's 3 cm (2 cm noise and a 1 cm slow bias).
+  constexpr float kSigmaHitchRad = 0.07F;
+  constexpr float kSigmaGpsM = 0.025F;
+  cfg.mhe.sigma_hitch = kSigmaHitchRad;
+  for (const int c : {0, 1, 2, 3}) {
+    cfg.mhe.sigma_y(c) = kSigmaGpsM;
+  }
 }
 
 class FirmwareController final : public ControllerUnderTest {
