@@ -8,7 +8,7 @@
 //   goals (figures and the reason in docs/sim.md, "What the closed loop showed"); enable it by
 //   removing the DISABLED_ prefix when it passes (`--gtest_also_run_disabled_tests` runs it now).
 //   Measured with the ctl commissioning incl. the NMHE's steering bias (docs/ctl.md section 7):
-//   tractor 4.61 / 5.67 cm, trailer 5.96 / 12.51 cm (straight / curved); the tractor's curve
+//   tractor 4.53 / 4.87 cm, trailer 5.54 / 11.71 cm (straight / curved); the tractor's curve
 //   goal passes, the other three miss.
 #include <gtest/gtest.h>
 

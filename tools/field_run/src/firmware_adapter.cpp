@@ -131,9 +131,11 @@ void apply_ctl_tuning(const scenario::Scenario& sc, fw::AppConfig& cfg) {
   constexpr double kHalfPeriod = 0.1;
   cfg.est_ctrl.predict_lead_s = static_cast<float>(sc.plant.tractor_actuator.dead_time +
                                                    sc.plant.tractor_actuator.valve_lag + kHalfPeriod);
-  // 3. Tractor position weights (stage and terminal) twice the paper's: measured optimum of
-  //    the seed sweep with the delay compensation (x4 is marginally stable, x8 unstable).
-  constexpr double kTractorPositionWeightScale = 2.0;
+  // 3. Tractor position weights (stage and terminal) three times the paper's: measured optimum
+  //    of the seed sweeps with the delay compensation and the steering bias of item 6 (without
+  //    item 6, x2 was the optimum and x4 marginally stable; with it, x3 and x4 are stable for
+  //    leads of 0.25-0.4 s, docs/ctl.md 7.3).
+  constexpr double kTractorPositionWeightScale = 3.0;
   for (const std::size_t k : {std::size_t{0}, std::size_t{1}}) {
     cfg.nmpc.q[k] *= kTractorPositionWeightScale;
     cfg.nmpc.s[k] *= kTractorPositionWeightScale;
@@ -152,7 +154,11 @@ void apply_ctl_tuning(const scenario::Scenario& sc, fw::AppConfig& cfg) {
   //    tractor's steering angle (the 0.5 deg sensor zero offset and the front sliding angle,
   //    which the slips cannot represent), and the task corrects the angle by it for the
   //    references and the CeNMPC and converts the published reference back.
+  //    Random walk of 0.17 deg per sample: it follows the terrain's sliding angles (10 m
+  //    correlation) better than the solver's default 0.1 deg (docs/ctl.md 7.3).
+  constexpr float kSteerBiasWalkRad = 0.003F;
   cfg.mhe.estimate_steer_bias = true;
+  cfg.mhe.sigma_process(solver::mhe::kSBiasT) = kSteerBiasWalkRad;
   cfg.est_ctrl.steer_bias_from_estimator = true;
   // 7. NMHE weights for this sensor set (measured by the seed sweeps of docs/ctl.md 7.3): the
   //    articulation pseudo-measurement theta - psi = beta + delta_i at 4 deg instead of 1 deg
