@@ -94,3 +94,10 @@ add_test(NAME m7.pil_agreement
     --twin ${TT_PIL_TWIN_DIR}/pil_twin --twin-exact ${TT_PIL_TWIN_DIR}/pil_twin_exact_libm
     --out-dir ${TT_M7_AUDIT_DIR} -- ${CMAKE_CROSSCOMPILING_EMULATOR})
 set_tests_properties(m7.pil_agreement PROPERTIES LABELS "target;m7;pil" TIMEOUT 600)
+
+# libm probe (not a test; docs/pil.md): newlib's sinf/cosf/tanf against the rounded double result.
+add_executable(m7_libm_probe EXCLUDE_FROM_ALL ${TT_PIL_DIR}/libm_probe.cpp)
+target_compile_definitions(m7_libm_probe PRIVATE TT_PROBE_M7)
+target_link_libraries(m7_libm_probe PRIVATE tt::board)
+tt_control_path(m7_libm_probe)
+tt_mcu_image(m7_libm_probe)

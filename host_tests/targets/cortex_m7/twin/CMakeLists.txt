@@ -45,3 +45,7 @@ foreach(fn IN LISTS TT_PIL_LIBM_WRAP)
   target_link_options(pil_twin_exact_libm PRIVATE -Wl,--wrap=${fn})
 endforeach()
 tt_project_code(pil_twin_exact_libm)
+
+# libm probe (not a test; docs/pil.md): glibc's sinf/cosf/tanf against the rounded double result.
+add_executable(libm_probe EXCLUDE_FROM_ALL ${TT_ROOT}/host_tests/targets/pil/libm_probe.cpp)
+tt_project_code(libm_probe)
