@@ -55,11 +55,11 @@ LinuxBoard g_board;
 fw::App g_app;
 
 void say(const char* a, const char* b = "", const char* c = "") {
-  std::fprintf(stderr, "tt_steering: %s%s%s\n", a, b, c);  // MISRA-DEV DEV-30.0.1-01 start-up report
+  static_cast<void>(std::fprintf(stderr, "tt_steering: %s%s%s\n", a, b, c));  // MISRA-DEV DEV-30.0.1-01 start-up report
 }
 
 int usage() {
-  std::fprintf(stderr, "usage: tt_steering --config FILE [--ticks N]\n");  // MISRA-DEV DEV-30.0.1-01
+  static_cast<void>(std::fprintf(stderr, "usage: tt_steering --config FILE [--ticks N]\n"));  // MISRA-DEV DEV-30.0.1-01
   return 1;
 }
 
@@ -131,9 +131,9 @@ int run(std::uint64_t max_ticks) {
   node.drawbar().set_command(fx::Q16_16::zero(), false);
   node.pedal().set_command(fx::Q16_16::zero(), false);
   node.service(g_board.can(), g_board.clock().now_us());
-  std::fprintf(stderr, "tt_steering: stopped after %llu ticks, mode %s, slips %u\n",  // MISRA-DEV DEV-30.0.1-01
-               static_cast<unsigned long long>(ticks), fw::to_string(g_app.mode()),
-               static_cast<unsigned>(g_app.telemetry().slips_total));
+  static_cast<void>(std::fprintf(stderr, "tt_steering: stopped after %llu ticks, mode %s, slips %u\n",  // MISRA-DEV DEV-30.0.1-01
+                                 static_cast<unsigned long long>(ticks), fw::to_string(g_app.mode()),
+                                 static_cast<unsigned>(g_app.telemetry().slips_total)));
   return 0;
 }
 
@@ -171,9 +171,9 @@ int main(int argc, char** argv) {
   fw::AppConfig cfg = fw::default_config();
   const auto pr = tt::board::path_file::load_path_file(&g_board.config().path_file[0], cfg.path);
   if (pr.status != tt::board::path_file::PathFileStatus::kOk) {
-    std::fprintf(stderr, "tt_steering: path file %s: %s (line %zu, %s)\n",  // MISRA-DEV DEV-30.0.1-01
-                 &g_board.config().path_file[0], tt::board::path_file::to_string(pr.status), pr.line,
-                 pr.io_errno != 0 ? std::strerror(pr.io_errno) : "-");
+    static_cast<void>(std::fprintf(stderr, "tt_steering: path file %s: %s (line %zu, %s)\n",  // MISRA-DEV DEV-30.0.1-01
+                                   &g_board.config().path_file[0], tt::board::path_file::to_string(pr.status),
+                                   pr.line, pr.io_errno != 0 ? std::strerror(pr.io_errno) : "-"));
     return 2;
   }
   tt::board::cycle_clock_init();
