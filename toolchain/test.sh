@@ -5,12 +5,14 @@
 #   aarch64-linux  the same suites cross-built, run under qemu-aarch64
 #   cortex-m7      target images under qemu-system-arm (self-test, no-heap link guard, PIL, audits)
 #   fuzz           libFuzzer targets (clang, ASan + UBSan), a short fixed-time run each
-# Usage: toolchain/test.sh [preset...]   (default: all four)
+#   host-coverage  the host suite at -O0 --coverage, then toolchain/coverage.sh: line and branch
+#                  coverage of firmware/, solver/, drivers/; fails below 90 % of the branches
+# Usage: toolchain/test.sh [preset...]   (default: all of them)
 # Ends with one summary line "tests: N passed, M failed".
 set -uo pipefail
 cd "$(dirname "$0")/.."
 presets=("$@")
-[ ${#presets[@]} -gt 0 ] || presets=(host-debug host-asan aarch64-linux cortex-m7 fuzz)
+[ ${#presets[@]} -gt 0 ] || presets=(host-debug host-asan aarch64-linux cortex-m7 fuzz host-coverage)
 jobs=${TT_JOBS:-$(nproc)}
 
 total_pass=0
@@ -41,6 +43,12 @@ for p in "${presets[@]}"; do
   if [ "$rc" -ne 0 ]; then
     failed_presets+=("$p")
     [ -n "$line" ] || total_fail=$((total_fail + 1))
+  fi
+  if [ "$p" = host-coverage ]; then
+    echo "=== $p: gcovr (firmware/, solver/, drivers/)"
+    if ! bash toolchain/coverage.sh "build/$p"; then
+      failed_presets+=("$p(coverage)"); total_fail=$((total_fail + 1))
+    fi
   fi
   echo "=== $p: done in $(( $(date +%s) - start )) s"
 done

@@ -1,5 +1,7 @@
 #include "drivers/can/can_node.hpp"
 
+#include "base/counter.hpp"
+
 namespace tt::drivers::can {
 
 bool validate(const CanNodeConfig& c, const char** field) noexcept {
@@ -43,7 +45,7 @@ void CanNode::poll(hal::CanBus& bus, std::uint64_t now_us) noexcept {
       ++counters_.rx_errors;
       break;
     }
-    ++counters_.frames_rx;
+    base::count_sat(counters_.frames_rx);
     if (!f.extended) {
       ++counters_.standard_frames;
       continue;

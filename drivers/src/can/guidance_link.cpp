@@ -1,5 +1,6 @@
 #include "drivers/can/guidance_link.hpp"
 
+#include "base/counter.hpp"
 #include "drivers/can/j1939.hpp"
 
 namespace tt::drivers::can {
@@ -46,7 +47,7 @@ bool GuidanceLink::on_frame(const hal::CanFrame& frame, std::uint64_t now_us) no
   info_ = isobus::decode_machine_info(frame);
   info_ok_ = true;
   last_info_us_ = now_us;
-  ++counters_.info_frames;
+  base::count_sat(counters_.info_frames);
   return true;
 }
 

@@ -1,5 +1,7 @@
 #include "drivers/sensors/angle_sensors.hpp"
 
+#include "base/counter.hpp"
+
 namespace tt::drivers::sensors {
 namespace {
 
@@ -37,7 +39,7 @@ AngleSample finish_good(fx::Q16_16 deg, std::uint32_t counts, bool& faulted, std
   s.angle_rad = deg_to_rad(deg);
   s.fault = SensorFault::None;
   s.counts = counts;
-  ++c.valid;
+  base::count_sat(c.valid);
   return s;
 }
 
@@ -86,7 +88,7 @@ bool SteeringPotentiometer::convert(std::uint32_t counts, fx::Q16_16& deg) const
 }
 
 AngleSample SteeringPotentiometer::update(const hal::AdcReading& r) noexcept {
-  ++counters_.samples;
+  base::count_sat(counters_.samples);
   if (!calibrated_) {
     ++counters_.not_calibrated;
     return invalid(SensorFault::NotCalibrated, r.counts);
@@ -137,7 +139,7 @@ bool DrawbarAngleSensor::configure(const InductiveCalibration& cal) noexcept {
 }
 
 AngleSample DrawbarAngleSensor::update(const hal::AdcReading& r, bool motion_expected) noexcept {
-  ++counters_.samples;
+  base::count_sat(counters_.samples);
   if (!calibrated_) {
     ++counters_.not_calibrated;
     return invalid(SensorFault::NotCalibrated, r.counts);

@@ -8,6 +8,7 @@
 
 #include <cstdint>
 
+#include "base/counter.hpp"
 #include "drivers/hal/can.hpp"
 
 namespace tt::drivers::can {
@@ -46,7 +47,7 @@ class TxMailbox {
     switch (r) {
       case hal::CanTxResult::Ok:
         pending_ = false;
-        ++counters_.sent;
+        base::count_sat(counters_.sent);
         consecutive_ = 0U;
         fault_ = false;
         break;
