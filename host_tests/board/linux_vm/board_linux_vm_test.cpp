@@ -1,4 +1,6 @@
 // Runs inside the VM (Debian kernel, vcan0, capture on /dev/ttyS1): the board's real drivers.
+#include <net/if.h>
+#include <sys/socket.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -9,6 +11,7 @@
 #include "drivers/can/can_node.hpp"
 #include "drivers/can/isobus_guidance.hpp"
 #include "drivers/can/j1939.hpp"
+#include "drivers/gnss/gnss_driver.hpp"
 #include "socketcan_linux.hpp"
 #include "tick_linux.hpp"
 #include "uart_linux.hpp"
@@ -80,6 +83,35 @@ TEST(BoardLinuxVm, SocketCanFiltersAndTimestamps) {
   EXPECT_EQ(guidance.error_frames(), 0U);
 }
 
+TEST(BoardLinuxVm, ErrorFramesReachTheBusState) {
+  // A raw socket writes controller error frames onto vcan0 as a CAN driver would report them:
+  // the board's socket (error filter set) consumes them into its status, never as data.
+  lc::SocketCanBus guidance;
+  ASSERT_TRUE(guidance.open("vcan0", kGmiFromValve, 1U).ok);
+  const int fd = ::socket(PF_CAN, SOCK_RAW, CAN_RAW);
+  ASSERT_GE(fd, 0);
+  sockaddr_can addr{};
+  addr.can_family = AF_CAN;
+  addr.can_ifindex = static_cast<int>(if_nametoindex("vcan0"));
+  ASSERT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
+  can_frame ef{};
+  ef.can_id = CAN_ERR_FLAG | CAN_ERR_CRTL;
+  ef.can_dlc = CAN_ERR_DLC;
+  ef.data[1] = CAN_ERR_CRTL_TX_PASSIVE;
+  ef.data[6] = 130U;  // TEC
+  ASSERT_EQ(::write(fd, &ef, sizeof ef), static_cast<ssize_t>(sizeof ef));
+  can_frame bo{};
+  bo.can_id = CAN_ERR_FLAG | CAN_ERR_BUSOFF;
+  bo.can_dlc = CAN_ERR_DLC;
+  ASSERT_EQ(::write(fd, &bo, sizeof bo), static_cast<ssize_t>(sizeof bo));
+  ::close(fd);
+  hal::CanFrame f{};
+  EXPECT_FALSE(receive_within(guidance, f, 200));  // consumed, not returned as data
+  EXPECT_EQ(guidance.error_frames(), 2U);
+  EXPECT_EQ(guidance.status().state, hal::CanBusState::BusOff);
+  EXPECT_EQ(guidance.status().bus_off_events, 1U);
+}
+
 TEST(BoardLinuxVm, GuidanceHandshakeOverTheKernel) {
   lc::SocketCanBus bus;
   lc::SocketCanBus valve;
@@ -144,4 +176,20 @@ TEST(BoardLinuxVm, UartReadsTheCaptureInRawMode) {
   EXPECT_GE(total, 4000U);
   EXPECT_GT(dollars, 10U);  // NMEA sentences came through unmangled
   EXPECT_EQ(uart.errors().io, 0U);
+}
+
+TEST(BoardLinuxVm, GnssDriverDecodesFixesFromTheSerialPort) {
+  // The same capture through the firmware's GNSS driver on the termios UART: fixes come out.
+  tt::board::linux_uart::LinuxUart uart;
+  const auto r = uart.open("/dev/ttyS1", 115200U);
+  ASSERT_TRUE(r.ok) << r.step << ": " << std::strerror(r.err);
+  tt::drivers::gnss::GnssDriver drv(uart, tt::drivers::gnss::GnssConfig{});
+  tt::board::linux_time::MonotonicClock clk;
+  for (int i = 0; i < 3000 && drv.stats().fixes < 10U; ++i) {  // bounded: about 3 s
+    drv.poll(clk.now_us());
+    usleep(1000);
+  }
+  EXPECT_GE(drv.stats().fixes, 10U);
+  EXPECT_TRUE(drv.latest(clk.now_us()).valid);
+  EXPECT_EQ(drv.stats().ring_overflow, 0U);
 }
