@@ -288,12 +288,12 @@ bool App::gnss_gate(const GnssSample& g, Real v_mps) noexcept {
     }
   } else if (gate_anchored_) {
     ++tel_.sensor_faults.gnss_reanchor;
-    gate_t_.dir_valid = false;
-    gate_i_.dir_valid = false;
+    gate_anchored_ = false;  // start the track afresh from this fix
   }
   for (std::size_t k = 0U; k < 2U; ++k) {
     GateTrack& t = *tr[k];
     if (!gate_anchored_) {
+      t.dir_valid = false;
       t.ref_x = xs[k];
       t.ref_y = ys[k];
     }

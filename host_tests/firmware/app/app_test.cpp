@@ -202,6 +202,21 @@ TEST(App, GnssGlitchGateRejectsAJumpAndCountsIt) {
   run_at(r, 100, 0.0F, 3.0F);
   EXPECT_EQ(g_app.telemetry().sensor_faults.gnss_reanchor, 1U);
   EXPECT_EQ(g_app.mode(), Mode::kSafeStop);  // latched: the operator must reset
+  // After the re-anchor the track starts afresh: driving east at 1 m/s from the new place is
+  // accepted (the old track direction, north, is forgotten).
+  const auto glitches1 = g_app.telemetry().sensor_faults.gnss_glitch;
+  tt::fw::Real x = 0.0F;
+  for (int k = 0; k < 20; ++k) {
+    for (int i = 0; i < 20; ++i) {
+      r.in = healthy_inputs(r.now, x, 3.0F);
+      r.in.speed.v_mps = 1.0F;
+      ManualClock::ticks() += 50U;
+      g_app.tick(r.now, r.in, r.out);
+      r.now += 10000U;
+    }
+    x += 0.2F;
+  }
+  EXPECT_EQ(g_app.telemetry().sensor_faults.gnss_glitch, glitches1);
 }
 
 TEST(App, GnssGateAllowsTheDistanceTheVehicleCanTravel) {
