@@ -14,20 +14,20 @@ if(TT_SANITIZE)
   target_compile_options(tt_io_monitor PRIVATE -fno-sanitize=vptr)  # the board is built -fno-rtti
 endif()
 
-# The deployable steering controller (board/linux/main: main(), path file; tt::fw::App on the
-# Linux board HAL, 100 Hz absolute-deadline loop).
-add_executable(tt_steering main/tt_steering.cpp main/path_file_linux.cpp)
-target_include_directories(tt_steering PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/main)
-target_link_libraries(tt_steering PRIVATE tt::board tt::firmware)
+# The deployable steering controller (board/linux/main: main(), path file, the 100 Hz I/O cycle
+# around tt::fw::App on the Linux board HAL, absolute-deadline loop). The path file and the I/O
+# cycle are a library of their own so the host tests run them on the simulated board.
+add_library(tt_board_linux_main STATIC main/path_file_linux.cpp main/plc_io.cpp)
+target_include_directories(tt_board_linux_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/main)
+target_link_libraries(tt_board_linux_main PUBLIC tt::firmware tt::drivers)
+tt_control_path(tt_board_linux_main)
+add_executable(tt_steering main/tt_steering.cpp)
+target_link_libraries(tt_steering PRIVATE tt_board_linux_main tt::board tt::firmware)
 tt_control_path(tt_steering)
 if(TT_SANITIZE)
   target_compile_options(tt_steering PRIVATE -fno-sanitize=vptr)  # the board is built -fno-rtti
+  target_compile_options(tt_board_linux_main PRIVATE -fno-sanitize=vptr)
 endif()
-# The path-file parser as a library for its host tests.
-add_library(tt_board_linux_path STATIC main/path_file_linux.cpp)
-target_include_directories(tt_board_linux_path PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/main)
-target_link_libraries(tt_board_linux_path PUBLIC tt::firmware)
-tt_control_path(tt_board_linux_path)
 
 # Install ("flashing" for the Linux PLC): DESTDIR=<staging root> cmake --install <build>.
 # The PLC image installs under /usr (unit and tool paths are fixed at configure time).

@@ -26,27 +26,21 @@
 #include <unistd.h>
 
 #include <csignal>
-#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 
 #include "board/cycle_clock.hpp"
-#include "drivers/can/can_node.hpp"
-#include "drivers/gnss/gnss_driver.hpp"
-#include "drivers/sensors/angle_sensors.hpp"
 #include "firmware/app.hpp"
-#include "firmware/driver_adapters.hpp"
 #include "linux_board.hpp"
 #include "path_file.hpp"
+#include "plc_io.hpp"
 
 namespace {
 
 using tt::board::LinuxBoard;
 namespace fw = tt::fw;
-namespace can = tt::drivers::can;
-namespace fx = tt::fx;
 
 volatile std::sig_atomic_t g_stop = 0;  // MISRA-DEV DEV-21.10.3-01 SIGTERM/SIGINT end the loop
 extern "C" void on_signal(int) { g_stop = 1; }
@@ -63,27 +57,12 @@ int usage() {
   return 1;
 }
 
-fx::Q16_16 scaled(fx::Q16_16 u, const can::ActuatorConfig& c) {
-  return fx::Q16_16::from_float(u.to_float() * c.max_command.to_float());
-}
-
 int run(std::uint64_t max_ticks) {
-  const tt::drivers::config::BoardConfig& bc = g_board.config();
-  tt::drivers::gnss::GnssConfig gc{};
-  gc.origin_valid = true;
-  gc.origin = {bc.origin.lat_deg, bc.origin.lon_deg, bc.origin.height_m};
-  gc.origin_from_first_fix = false;
-  static tt::drivers::gnss::GnssDriver gnss(g_board.gnss_uart(), gc);
-  static can::CanNode node(bc.can);
-  static tt::drivers::sensors::SteeringPotentiometer pot;
-  static tt::drivers::sensors::DrawbarAngleSensor drawbar;
-  if (!pot.configure(bc.calibration.pot) || !drawbar.configure(bc.calibration.drawbar)) {
+  static tt::board::plc::PlcIo io(g_board.config(), g_board.gnss_uart());
+  if (!io.configure()) {
     say("sensor calibration rejected");
     return 2;
   }
-  const fw::VehicleGeometry& geo = g_app.config().vehicle;
-  fw::ActuatorOutputs out{};
-  const tt::drivers::gnss::GnssSample no_trailer{};
   std::uint64_t ticks = 0U;
   for (; g_stop == 0 && (max_ticks == 0U || ticks < max_ticks); ++ticks) {
     const tt::drivers::hal::TickInfo ti = g_board.tick().wait_next();
@@ -91,46 +70,9 @@ int run(std::uint64_t max_ticks) {
       say("tick wait failed");
       break;
     }
-    const std::uint64_t now = g_board.clock().now_us();
-    node.poll(g_board.can(), now);
-    gnss.poll(now);
-    const tt::drivers::gnss::GnssSample fix = gnss.latest(now);
-    fw::SensorInputs in{};
-    in.gnss = fw::to_fw_gnss(fix, no_trailer);
-    in.gnss.trailer_valid = false;
-    const auto dt = pot.sample(g_board.adc(), LinuxBoard::kPotChannel);
-    const auto di = drawbar.sample(g_board.adc(), LinuxBoard::kDrawbarChannel, out.autonomous);
-    in.steer = fw::to_fw_steering(dt, di, tt::drivers::sensors::AngleSample{}, now);
-    in.speed.t_us = fix.sample_time_us;
-    in.speed.speed_valid = fix.valid && fix.fix.velocity_valid;
-    in.speed.v_mps = fix.fix.speed_mps;
-    in.speed.pedal_valid = false;
-    const can::GuidanceLink& gl = node.guidance();
-    in.can.last_rx_us = gl.info_fresh() ? now : 0U;
-    in.can.rx_errors = node.counters().rx_errors;
-    in.can.bus_off = node.bus_off();
-    in.op.engage = gl.engaged();
-    in.op.disengage = !gl.engaged() && out.autonomous;
-    in.op.stop = node.bus_off();
-    in.raw.steer_pot_counts = static_cast<std::uint16_t>(dt.counts);
-    in.raw.joint_counts = static_cast<std::uint16_t>(di.counts);
-    g_app.tick(now, in, out);
-
-    const bool drive = out.autonomous && !out.safe_stop;
-    node.guidance().request_engage(g_app.telemetry().ready || drive);
-    const float d_ref = g_app.telemetry().applied_ref.delta_t_ref_rad;
-    node.guidance().set_curvature(fx::Q16_16::from_float(drive ? 1000.0F * std::tan(d_ref) / geo.L_t_m : 0.0F));
-    node.drawbar().set_command(drive ? scaled(out.steer_valve_i, bc.can.drawbar) : fx::Q16_16::zero(), drive);
-    const fx::Q16_16 thr = out.throttle_valve.raw > 0 ? out.throttle_valve : fx::Q16_16::zero();
-    node.pedal().set_command(drive ? scaled(thr, bc.can.pedal) : fx::Q16_16::zero(), drive);
-    node.service(g_board.can(), now);
+    io.cycle(g_board.clock().now_us(), g_board.can(), g_board.adc(), g_app);
   }
-  // Release: valves neutral and disengaged, one service round so the frames go out.
-  node.guidance().request_engage(false);
-  node.guidance().set_curvature(fx::Q16_16::zero());
-  node.drawbar().set_command(fx::Q16_16::zero(), false);
-  node.pedal().set_command(fx::Q16_16::zero(), false);
-  node.service(g_board.can(), g_board.clock().now_us());
+  io.release(g_board.clock().now_us(), g_board.can());
   static_cast<void>(std::fprintf(stderr, "tt_steering: stopped after %llu ticks, mode %s, slips %u\n",  // MISRA-DEV DEV-30.0.1-01
                                  static_cast<unsigned long long>(ticks), fw::to_string(g_app.mode()),
                                  static_cast<unsigned>(g_app.telemetry().slips_total)));
