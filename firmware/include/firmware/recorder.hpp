@@ -21,7 +21,7 @@ inline constexpr std::uint16_t kRecordVersion = 1U;
 inline constexpr std::size_t kRecorderCapacity = 2048U;  ///< records (410 s at 5 Hz)
 
 // X(type, name, unit)
-// MISRA-DEV DEV-16-0-4-01 X-macro: the single field list shared by encoder and decoder
+// MISRA-DEV DEV-16.0.4-01 X-macro: the single field list shared by encoder and decoder
 #define TT_RECORD_FIELDS(X)                                                     \
   X(std::uint64_t, t_us, "us")                                                  \
   X(std::uint64_t, meas_t_us, "us")                                             \

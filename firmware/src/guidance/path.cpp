@@ -65,7 +65,7 @@ PathStatus Path::build(const PathSpec& spec) noexcept {
     k_[i] = k;
     s0_[i] = s;
     // Advance to the segment end.
-    if (k == 0.0F) {  // MISRA-DEV DEV-6-2-2-01 exact zero curvature marks a straight (set by configuration)
+    if (k == 0.0F) {  // MISRA-DEV DEV-6.2.2-01 exact zero curvature marks a straight (set by configuration)
       x += len * std::cos(h);
       y += len * std::sin(h);
     } else {
@@ -99,7 +99,7 @@ PathMatch Path::match_segment(std::size_t i, Real x, Real y) const noexcept {
   const Real k = k_[i];
   const Real len = len_[i];
   Real sl = 0.0F;
-  if (k == 0.0F) {  // MISRA-DEV DEV-6-2-2-01
+  if (k == 0.0F) {  // MISRA-DEV DEV-6.2.2-01
     const Real tx = std::cos(h0_[i]);
     const Real ty = std::sin(h0_[i]);
     const Real dx = x - x0_[i];
@@ -192,7 +192,7 @@ PathPoint Path::at(Real s) const noexcept {
   }
   const Real k = k_[i];
   const Real h = h0_[i] + k * sl;
-  if (k == 0.0F) {  // MISRA-DEV DEV-6-2-2-01
+  if (k == 0.0F) {  // MISRA-DEV DEV-6.2.2-01
     p.x_m = x0_[i] + sl * std::cos(h0_[i]);
     p.y_m = y0_[i] + sl * std::sin(h0_[i]);
   } else {
