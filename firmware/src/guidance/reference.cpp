@@ -31,6 +31,19 @@ Real ReferenceGenerator::feedforward_delta_i(Real curvature, Real kappa_slip, Re
   return clampf((a - beta) / es, -geo_.delta_i_max_rad, geo_.delta_i_max_rad);
 }
 
+Real ReferenceGenerator::chain_delta_i(Real curvature) const noexcept {
+  // Steady state on an arc about O: the trailer axle A on the arc (OA normal to the trailer), so
+  // |O RJ2|^2 = R^2 + L_i^2, |O RJ1|^2 = R^2 + M^2 and |RJ1 RJ2| = d. The joint angle is
+  // pi - (angle RJ1-RJ2-O) - (angle O-RJ2-A), written in the curvature so it is 0 on a straight.
+  const Real li = geo_.L_i_m;
+  const Real d = geo_.drawbar_m > 0.01F ? geo_.drawbar_m : 0.01F;
+  const Real m = geo_.hitch_offset_m;
+  const Real k2 = std::sqrt(1.0F + li * li * curvature * curvature);
+  const Real c = (li * li + d * d - m * m) * curvature / (2.0F * d * k2);
+  const Real a = std::atan(li * curvature) + std::asin(clampf(c, -1.0F, 1.0F));
+  return clampf(a, -geo_.delta_i_max_rad, geo_.delta_i_max_rad);
+}
+
 void ReferenceGenerator::generate(const Path& path, const ReferenceInput& in, ReferenceMsg& out) noexcept {
   const EstimateMsg& e = in.est;
   const Real xt = e.x[0];
@@ -109,7 +122,9 @@ void ReferenceGenerator::generate(const Path& path, const ReferenceInput& in, Re
       const PathPoint pm = path.at(mt.s_m + sj + 0.5F * ds);
       out.uref[j][0] = clampf(feedforward_delta_t(pm.curvature_1pm, e.kappa) + trim_t_, -geo_.delta_t_max_rad,
                               geo_.delta_t_max_rad);
-      out.uref[j][1] = feedforward_delta_i(pm.curvature_1pm, e.kappa, e.eta, e.beta_rad);
+      out.uref[j][1] = cfg_.joint_ff == JointFeedForward::kChain
+                           ? chain_delta_i(pm.curvature_1pm)
+                           : feedforward_delta_i(pm.curvature_1pm, e.kappa, e.eta, e.beta_rad);
     }
   }
 }

@@ -87,6 +87,83 @@ TEST(Reference, TimeConsistentAdvancesAtSpeedWithFeedForwardOnArcs) {
   EXPECT_NEAR(psi_rate, 0.1F, 1e-5F);  // = theta rate / v = curvature
 }
 
+// Radius of the trailer axle's circle in the hitch chain's steady state on an arc of radius R
+// (tractor rear axle on it, centre O on the left for R > 0), for a held joint angle: the
+// drawbar heading phi is found by bisection from the no-side-slip condition at the axle
+// (O A normal to the trailer axis); psi = phi - delta_i (PAPER-NOTES 5). Independent of the
+// firmware's closed form.
+double axle_radius(double R, double M, double d, double L, double delta_i) {
+  const double ox = 0.0;
+  const double oy = R;
+  const auto residual = [&](double phi, double* radius) {
+    const double psi = phi - delta_i;
+    const double jx = -M - d * std::cos(phi);
+    const double jy = -d * std::sin(phi);
+    const double ax = jx - L * std::cos(psi);
+    const double ay = jy - L * std::sin(psi);
+    if (radius != nullptr) {
+      *radius = std::hypot(ax - ox, ay - oy);
+    }
+    return (ax - ox) * std::cos(psi) + (ay - oy) * std::sin(psi);
+  };
+  double lo = -0.7;
+  double hi = 0.7;
+  const double g_lo = residual(lo, nullptr);
+  EXPECT_LT(g_lo * residual(hi, nullptr), 0.0);
+  for (int k = 0; k < 200; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    if ((residual(mid, nullptr) < 0.0) == (g_lo < 0.0)) {
+      lo = mid;
+    } else {
+      hi = mid;
+    }
+  }
+  double radius = 0.0;
+  static_cast<void>(residual(0.5 * (lo + hi), &radius));
+  return std::fabs(radius);
+}
+
+TEST(Reference, ChainFeedForwardPutsTheTrailerAxleOnTheArc) {
+  tt::fw::GuidanceConfig g{};
+  g.joint_ff = tt::fw::JointFeedForward::kChain;
+  tt::fw::VehicleGeometry geo{};  // reading A: M 0.9, d 0.2, L_i 1.3 m
+  ReferenceGenerator rg;
+  rg.configure(g, geo);
+  const double M = geo.hitch_offset_m;
+  const double d = geo.drawbar_m;
+  const double L = geo.L_i_m;
+  EXPECT_FLOAT_EQ(rg.chain_delta_i(0.0F), 0.0F);
+  for (const Real R : {8.5F, 10.0F, 20.0F, 50.0F}) {
+    const Real di = rg.chain_delta_i(1.0F / R);
+    EXPECT_FLOAT_EQ(rg.chain_delta_i(-1.0F / R), -di);  // a right turn mirrors it
+    // The feed-forward puts the axle on the arc; the passive chain off-tracks inwards.
+    EXPECT_NEAR(axle_radius(R, M, d, L, static_cast<double>(di)), static_cast<double>(R), 1e-3);
+    EXPECT_LT(axle_radius(R, M, d, L, 0.0), static_cast<double>(R) - 0.01);
+  }
+  // R = 10 m: 20.6 deg, inside the joint's 25 deg bound; sharper arcs are clamped to it.
+  EXPECT_NEAR(rg.chain_delta_i(0.1F), 0.3594F, 1e-3F);
+  EXPECT_FLOAT_EQ(rg.chain_delta_i(0.25F), geo.delta_i_max_rad);
+
+  // The time-consistent generator uses it as the joint's input reference when selected.
+  Path p;
+  tt::fw::PathSpec s{};
+  s.count = 2U;
+  s.seg[0] = tt::fw::SegmentSpec{20.0F, 0.0F};
+  s.seg[1] = tt::fw::SegmentSpec{30.0F, 0.1F};
+  ASSERT_EQ(p.build(s), tt::fw::PathStatus::kOk);
+  ReferenceInput in{};
+  in.est = on_straight(18.0F, 1.0F);
+  ReferenceMsg out{};
+  rg.generate(p, in, out);
+  EXPECT_FLOAT_EQ(out.uref[0][1], 0.0F);
+  EXPECT_FLOAT_EQ(out.uref[14][1], rg.chain_delta_i(0.1F));
+  tt::fw::GuidanceConfig model{};  // default: the eq. (1) steady state, unchanged
+  rg.configure(model, geo);
+  rg.generate(p, in, out);
+  EXPECT_FLOAT_EQ(out.uref[14][1], rg.feedforward_delta_i(0.1F, 1.0F, 1.0F, 0.0F));
+  EXPECT_GT(std::fabs(out.uref[14][1] - rg.chain_delta_i(0.1F)), 0.1F);
+}
+
 TEST(Reference, SteeringTrimLearnsASteadyOffsetOnlyWhileEngaged) {
   Path p;
   tt::fw::PathSpec s{};

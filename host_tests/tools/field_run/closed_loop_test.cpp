@@ -7,9 +7,10 @@
 //   its bounds, no safe stop). It is disabled because the firmware of this build misses the
 //   goals (figures and the reason in docs/sim.md, "What the closed loop showed"); enable it by
 //   removing the DISABLED_ prefix when it passes (`--gtest_also_run_disabled_tests` runs it now).
-//   Measured with the ctl commissioning incl. the NMHE's steering bias (docs/ctl.md section 7):
-//   tractor 4.53 / 4.87 cm, trailer 5.54 / 11.71 cm (straight / curved); the tractor's curve
-//   goal passes, the other three miss.
+//   Measured with the ctl commissioning incl. the NMHE's steering bias (docs/ctl.md section 7)
+//   and the hitch chain's joint feed-forward (section 8): tractor 4.53 / 6.33 cm, trailer
+//   5.54 / 6.99 cm (straight / curved); both curve goals pass, both straight goals miss (the
+//   estimation floor of docs/ctl.md 7.4).
 #include <gtest/gtest.h>
 
 #include <string>

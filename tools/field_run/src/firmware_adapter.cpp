@@ -140,11 +140,17 @@ void apply_ctl_tuning(const scenario::Scenario& sc, fw::AppConfig& cfg) {
     cfg.nmpc.q[k] *= kTractorPositionWeightScale;
     cfg.nmpc.s[k] *= kTractorPositionWeightScale;
   }
-  // 4. Trailer joint limited to +-0.1 rad: eq. (1) with beta held over the horizon predicts a
-  //    trailer authority of the joint that the hitch chain does not have (opposite sign, at
-  //    most d sin(delta_i) of lateral shift; docs/ctl.md section 2); with the full 25 deg the
-  //    CeNMPC drives the joint into its bound.
-  constexpr float kTrailerJointLimitRad = 0.1F;
+  // 4. Trailer joint: input reference = the hitch chain's steady-state joint angle from the
+  //    path curvature (docs/ctl.md section 8; 20.6 deg on R = 10 m, which puts the trailer axle
+  //    on the arc instead of 7 cm inside it), with the chain's measured geometry M and d, and
+  //    the joint's full 25 deg bound. Before, without this feed-forward, the joint was limited
+  //    to +-0.1 rad: eq. (1) with beta held over the horizon predicts a trailer authority of
+  //    the joint that the chain does not have (docs/ctl.md section 2), and with the full bound
+  //    and the eq. (1) feed-forward the CeNMPC drove the joint into its bound.
+  constexpr float kTrailerJointLimitRad = 0.4363323F;  // 25 deg
+  cfg.guidance.joint_ff = fw::JointFeedForward::kChain;
+  cfg.vehicle.hitch_offset_m = static_cast<float>(sc.plant.geometry.hitch_offset);
+  cfg.vehicle.drawbar_m = static_cast<float>(sc.plant.geometry.drawbar);
   cfg.vehicle.delta_i_max_rad = kTrailerJointLimitRad;
   // 5. Steering trim (integral action through the tractor's input reference), 10 s: the
   //    measured optimum of 3 / 10 / 30 s.
@@ -171,6 +177,14 @@ void apply_ctl_tuning(const scenario::Scenario& sc, fw::AppConfig& cfg) {
   for (const int c : {0, 1, 2, 3}) {
     cfg.mhe.sigma_y(c) = kSigmaGpsM;
   }
+  // 8. NMHE trailer GPS positions at 10 cm (with item 4, docs/ctl.md section 8): while the joint
+  //    moves to and from its 20 deg feed-forward, eq. (1)'s trailer channel (section 2)
+  //    mispredicts the trailer, and at 2.5 cm its GPS residuals can pull the states the trailer
+  //    shares with the tractor (theta through the articulation, b_t through the l-term; my
+  //    reading, not isolated). Measured: ten-seed means flat between 7.5 and 15 cm.
+  constexpr float kSigmaTrailerGpsM = 0.1F;
+  cfg.mhe.sigma_y(solver::mhe::kYXi) = kSigmaTrailerGpsM;
+  cfg.mhe.sigma_y(solver::mhe::kYYi) = kSigmaTrailerGpsM;
 }
 
 class FirmwareController final : public ControllerUnderTest {

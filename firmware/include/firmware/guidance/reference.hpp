@@ -25,6 +25,15 @@ namespace tt::fw {
 
 enum class RefGenerator : std::uint8_t { kPaperLookahead = 0, kTimeConsistent = 1 };
 
+/// Input reference of the trailer joint (time-consistent generator).
+///  kModel: the steady state of the controller model, eq. (1) solved for eta delta_i + beta.
+///  kChain: the steady state of the hitch chain (rear axle -M- RJ1 -d- RJ2 -L_i- trailer axle,
+///    docs/ctl.md sections 2 and 8): the joint angle that puts the trailer axle on an arc of
+///    curvature kappa behind a tractor on it, delta_i = atan(L_i kappa)
+///    + asin((L_i^2 + d^2 - M^2) kappa / (2 d sqrt(1 + L_i^2 kappa^2))), with
+///    psi = phi - delta_i (PAPER-NOTES 5). The passive chain (delta_i = 0) off-tracks inwards.
+enum class JointFeedForward : std::uint8_t { kModel = 0, kChain = 1 };
+
 struct GuidanceConfig {
   RefGenerator generator = RefGenerator::kTimeConsistent;
   Real lookahead_m = 1.6F;            ///< paper: desired point this far ahead of the front axle
@@ -40,6 +49,7 @@ struct GuidanceConfig {
   /// costs no input penalty and leaves no steady cross-track offset. <= 0 = off (the default).
   Real trim_tau_s = 0.0F;
   Real trim_max_rad = 0.0873F;        ///< |trim| bound (5 deg)
+  JointFeedForward joint_ff = JointFeedForward::kModel;  ///< trailer joint input reference
 };
 
 /// Controller-model geometry needed for the feed-forward and the look-ahead points.
@@ -48,6 +58,8 @@ struct VehicleGeometry {
   Real L_i_m = 1.3F;                  ///< RJ2 to trailer axle [m]
   Real l_m = 1.1F;                    ///< RJ1 to RJ2 [m]
   Real l_sign = 1.0F;                 ///< sign of the l-term in eq. (1) (+1 as printed, PAPER-NOTES 1)
+  Real hitch_offset_m = 0.9F;         ///< M, rear axle to RJ1 (hitch chain, JointFeedForward::kChain)
+  Real drawbar_m = 0.2F;              ///< d, RJ1 to RJ2 (l_m = M + d)
   Real delta_t_max_rad = 0.6108652F;  ///< 35 deg
   Real delta_i_max_rad = 0.4363323F;  ///< 25 deg
 };
@@ -84,6 +96,9 @@ class ReferenceGenerator {
   /// Curvature feed-forward of the controller model (public for the tests).
   [[nodiscard]] Real feedforward_delta_t(Real curvature, Real kappa_slip) const noexcept;
   [[nodiscard]] Real feedforward_delta_i(Real curvature, Real kappa_slip, Real eta_slip, Real beta) const noexcept;
+  /// Steady-state joint angle of the hitch chain on an arc (JointFeedForward::kChain), clamped
+  /// to the joint bound; odd in the curvature, 0 on a straight.
+  [[nodiscard]] Real chain_delta_i(Real curvature) const noexcept;
 
  private:
   GuidanceConfig cfg_{};
