@@ -105,7 +105,9 @@ InitStatus App::init_common(const AppConfig& cfg, const perf::CycleClock& clock)
   const VehicleGeometry& g = cfg.vehicle;
   if (!(g.L_t_m > 0.1F) || !(g.L_i_m > 0.1F) || !(g.l_m >= 0.0F) || !(g.delta_t_max_rad > 0.0F) ||
       !(g.delta_t_max_rad < 1.5F) || !(g.delta_i_max_rad > 0.0F) || !(g.delta_i_max_rad < 1.5F) ||
-      !(abs_r(g.l_sign) == 1.0F) ||  // MISRA-DEV DEV-6-2-2-01 the sign is exactly +-1 by configuration !(cfg.guidance.cruise_speed_mps >= 0.0F) ||
+      !(abs_r(g.l_sign) == 1.0F) ||  // MISRA-DEV DEV-6-2-2-01 the sign is exactly +-1 by configuration
+      !(g.hitch_offset_m >= 0.0F) || !(g.hitch_offset_m < 10.0F) || !(g.drawbar_m > 0.01F) ||
+      !(g.drawbar_m < 10.0F) || !(cfg.guidance.cruise_speed_mps >= 0.0F) ||
       !(cfg.guidance.cruise_speed_mps <= cfg.est_ctrl.v_max_mps) || !(cfg.guidance.degraded_speed_mps >= 0.0F) ||
       !finite(cfg.guidance.lookahead_m) || !(cfg.guidance.min_speed_mps > 0.0F) || cfg.est_ctrl.max_hold_cycles == 0U ||
       cfg.est_ctrl.max_hold_cycles >= static_cast<std::uint32_t>(kN) || cfg.gnss_phase_ticks >= kHyperPeriodTicks) {

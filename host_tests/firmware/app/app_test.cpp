@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "alloc_guard.hpp"
 #include "fw_fakes.hpp"
 
@@ -48,6 +50,21 @@ TEST(App, InitWithBuiltinSolvers) {
   tt::fw::AppConfig bad = tt::fw::default_config();
   bad.nmpc.r = {-1.0, 0.05};
   EXPECT_EQ(g_app.init(bad, ManualClock::clock()), tt::fw::InitStatus::kBadConfig);
+  // The hitch chain's geometry (joint feed-forward, docs/ctl.md section 8) and the speed
+  // set-point are checked too.
+  for (int k = 0; k < 4; ++k) {
+    tt::fw::AppConfig g = tt::fw::default_config();
+    if (k == 0) {
+      g.vehicle.drawbar_m = 0.0F;
+    } else if (k == 1) {
+      g.vehicle.hitch_offset_m = std::numeric_limits<float>::quiet_NaN();
+    } else if (k == 2) {
+      g.vehicle.hitch_offset_m = -0.1F;
+    } else {
+      g.guidance.cruise_speed_mps = -1.0F;
+    }
+    EXPECT_EQ(g_app.init(g, ManualClock::clock()), tt::fw::InitStatus::kBadConfig) << k;
+  }
 }
 
 TEST(App, RejectsEmptyPath) {
