@@ -26,6 +26,15 @@ tt::fw::EstimateMsg on_straight(Real x, Real v) {
   return e;
 }
 
+// 20 m straight, then a 30 m arc of R = 10 m to the left.
+tt::fw::PathSpec straight_then_arc() {
+  tt::fw::PathSpec s{};
+  s.count = 2U;
+  s.seg[0] = tt::fw::SegmentSpec{20.0F, 0.0F};
+  s.seg[1] = tt::fw::SegmentSpec{30.0F, 0.1F};
+  return s;
+}
+
 TEST(Reference, PaperLookaheadIsFrontAxlePlusScaledDistanceHeldOverHorizon) {
   Path p;
   ASSERT_EQ(p.build(tt::fw::make_straight(100.0F)), tt::fw::PathStatus::kOk);
@@ -55,11 +64,7 @@ TEST(Reference, PaperLookaheadIsFrontAxlePlusScaledDistanceHeldOverHorizon) {
 
 TEST(Reference, TimeConsistentAdvancesAtSpeedWithFeedForwardOnArcs) {
   Path p;
-  tt::fw::PathSpec s{};
-  s.count = 2U;
-  s.seg[0] = tt::fw::SegmentSpec{20.0F, 0.0F};
-  s.seg[1] = tt::fw::SegmentSpec{30.0F, 0.1F};
-  ASSERT_EQ(p.build(s), tt::fw::PathStatus::kOk);
+  ASSERT_EQ(p.build(straight_then_arc()), tt::fw::PathStatus::kOk);
   tt::fw::GuidanceConfig g{};
   g.generator = tt::fw::RefGenerator::kTimeConsistent;
   const tt::fw::VehicleGeometry geo{};
@@ -146,11 +151,7 @@ TEST(Reference, ChainFeedForwardPutsTheTrailerAxleOnTheArc) {
 
   // The time-consistent generator uses it as the joint's input reference when selected.
   Path p;
-  tt::fw::PathSpec s{};
-  s.count = 2U;
-  s.seg[0] = tt::fw::SegmentSpec{20.0F, 0.0F};
-  s.seg[1] = tt::fw::SegmentSpec{30.0F, 0.1F};
-  ASSERT_EQ(p.build(s), tt::fw::PathStatus::kOk);
+  ASSERT_EQ(p.build(straight_then_arc()), tt::fw::PathStatus::kOk);
   ReferenceInput in{};
   in.est = on_straight(18.0F, 1.0F);
   ReferenceMsg out{};
