@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "alloc_guard.hpp"
 #include "fw_fakes.hpp"
 
@@ -273,4 +275,100 @@ TEST(App, RejectsABadGlitchGate) {
   cfg = tt::fw::default_config();
   cfg.sensors.gnss_gate_speed_factor = 0.5F;
   EXPECT_EQ(r.init(cfg), tt::fw::InitStatus::kBadConfig);
+}
+
+TEST(App, RejectsEachOutOfRangeValue) {
+  // Every configuration bound of init() on its own (the rest of the configuration valid).
+  using Mut = void (*)(tt::fw::AppConfig&);
+  const Mut bad[] = {
+      [](tt::fw::AppConfig& c) { c.vehicle.L_t_m = 0.05F; },
+      [](tt::fw::AppConfig& c) { c.vehicle.L_i_m = 0.0F; },
+      [](tt::fw::AppConfig& c) { c.vehicle.l_m = -1.0F; },
+      [](tt::fw::AppConfig& c) { c.vehicle.delta_t_max_rad = 0.0F; },
+      [](tt::fw::AppConfig& c) { c.vehicle.delta_t_max_rad = 2.0F; },
+      [](tt::fw::AppConfig& c) { c.vehicle.delta_i_max_rad = -0.1F; },
+      [](tt::fw::AppConfig& c) { c.vehicle.delta_i_max_rad = 1.6F; },
+      [](tt::fw::AppConfig& c) { c.vehicle.l_sign = 0.5F; },
+      [](tt::fw::AppConfig& c) { c.guidance.cruise_speed_mps = 100.0F; },
+      [](tt::fw::AppConfig& c) { c.guidance.degraded_speed_mps = -1.0F; },
+      [](tt::fw::AppConfig& c) { c.guidance.lookahead_m = std::numeric_limits<float>::quiet_NaN(); },
+      [](tt::fw::AppConfig& c) { c.guidance.min_speed_mps = 0.0F; },
+      [](tt::fw::AppConfig& c) { c.est_ctrl.max_hold_cycles = 0U; },
+      [](tt::fw::AppConfig& c) { c.est_ctrl.max_hold_cycles = 1000U; },
+      [](tt::fw::AppConfig& c) { c.gnss_phase_ticks = 20U; },
+      [](tt::fw::AppConfig& c) { c.sensors.gnss_sigma_m = -0.01F; },
+      [](tt::fw::AppConfig& c) { c.sensors.gnss_sigma_m = 20.0F; },
+      [](tt::fw::AppConfig& c) { c.sensors.gnss_gate_sigmas = 200.0F; },
+      [](tt::fw::AppConfig& c) { c.sensors.gnss_gate_speed_factor = 20.0F; },
+      [](tt::fw::AppConfig& c) { c.sensors.gnss_gate_speed_margin_mps = -1.0F; },
+      [](tt::fw::AppConfig& c) { c.sensors.gnss_gate_speed_margin_mps = 20.0F; },
+      [](tt::fw::AppConfig& c) { c.sensors.gnss_gate_track_frac = -0.1F; },
+      [](tt::fw::AppConfig& c) { c.sensors.gnss_gate_track_frac = 20.0F; },
+      [](tt::fw::AppConfig& c) { c.sensors.gnss_gate_heading_m = 0.0F; },
+      [](tt::fw::AppConfig& c) { c.sensors.gnss_gate_anchor_us = 0U; },
+  };
+  int i = 0;
+  for (const Mut m : bad) {
+    Rig r;
+    tt::fw::AppConfig cfg = tt::fw::default_config();
+    m(cfg);
+    EXPECT_EQ(r.init(cfg), tt::fw::InitStatus::kBadConfig) << "case " << i;
+    ++i;
+  }
+  Rig r;
+  EXPECT_EQ(r.init(), tt::fw::InitStatus::kOk);
+  EXPECT_STREQ(tt::fw::to_string(tt::fw::InitStatus::kOk), "ok");
+  EXPECT_STREQ(tt::fw::to_string(tt::fw::InitStatus::kBadPath), "bad_path");
+  EXPECT_STREQ(tt::fw::to_string(tt::fw::InitStatus::kBadLoopGains), "bad_loop_gains");
+  EXPECT_STREQ(tt::fw::to_string(tt::fw::InitStatus::kBadConfig), "bad_config");
+  EXPECT_STREQ(tt::fw::to_string(tt::fw::InitStatus::kNoSolvers), "no_solvers");
+}
+
+TEST(App, SensorSamplesOutOfRangeOrStaleAreCountedFaults) {
+  Rig r;
+  ASSERT_EQ(r.init(), tt::fw::InitStatus::kOk);
+  run_at(r, 5, 0.0F, 0.0F);
+  const auto f0 = g_app.telemetry().sensor_faults;
+  using Mut = void (*)(tt::fw::SensorInputs&);
+  const Mut bad[] = {
+      [](tt::fw::SensorInputs& in) { in.steer.delta_t_rad = 1.0F; },   // > 40 deg
+      [](tt::fw::SensorInputs& in) { in.steer.delta_i_rad = -0.6F; },  // > 30 deg
+      [](tt::fw::SensorInputs& in) { in.steer.beta_rad = 1.5F; },      // > 80 deg
+      [](tt::fw::SensorInputs& in) { in.speed.v_mps = 9.0F; },
+      [](tt::fw::SensorInputs& in) { in.speed.v_mps = -2.0F; },
+      [](tt::fw::SensorInputs& in) { in.speed.pedal_pos = 1.5F; },
+      [](tt::fw::SensorInputs& in) { in.speed.pedal_pos = std::numeric_limits<float>::infinity(); },
+      [](tt::fw::SensorInputs& in) { in.speed.pedal_valid = false; },
+  };
+  for (const Mut m : bad) {
+    r.in = healthy_inputs(r.now);
+    m(r.in);
+    ManualClock::ticks() += 50U;
+    g_app.tick(r.now, r.in, r.out);
+    r.now += 10000U;
+  }
+  const auto& f = g_app.telemetry().sensor_faults;
+  EXPECT_EQ(f.steer - f0.steer, 1U);
+  EXPECT_EQ(f.joint - f0.joint, 1U);
+  EXPECT_EQ(f.hitch - f0.hitch, 1U);
+  EXPECT_EQ(f.speed - f0.speed, 5U);
+  // A stale steering sample (older than 50 ms) is invalid for all three angles.
+  r.in = healthy_inputs(r.now);
+  r.in.steer.t_us = r.now - 60000U;
+  g_app.tick(r.now, r.in, r.out);
+  EXPECT_EQ(g_app.telemetry().sensor_faults.steer - f0.steer, 2U);
+  EXPECT_EQ(g_app.telemetry().sensor_faults.hitch - f0.hitch, 2U);
+  // A GNSS fix from the future or off the local frame is rejected and counted.
+  const auto g0 = g_app.telemetry().sensor_faults.gnss;
+  r.now += 10000U;
+  r.in = healthy_inputs(r.now);
+  r.in.gnss.seq = 9999U;
+  r.in.gnss.t_us = r.now + 1000000U;
+  g_app.tick(r.now, r.in, r.out);
+  r.now += 10000U;
+  r.in = healthy_inputs(r.now);
+  r.in.gnss.seq = 10000U;
+  r.in.gnss.x_i_m = 1.0e5F;
+  g_app.tick(r.now, r.in, r.out);
+  EXPECT_EQ(g_app.telemetry().sensor_faults.gnss - g0, 2U);
 }

@@ -369,3 +369,20 @@ TEST(Supervisor, StandbyIgnoresStopConditionsButBlocksEngage) {
 }
 
 }  // namespace
+
+namespace {
+TEST(SupervisorNames, EveryModeAndEventHasItsOwnName) {
+  const Mode modes[] = {Mode::kInit, Mode::kStandby, Mode::kEngaged, Mode::kDegraded, Mode::kSafeStop};
+  const char* const mode_names[] = {"INIT", "STANDBY", "ENGAGED", "DEGRADED", "SAFE_STOP"};
+  for (std::size_t i = 0; i < 5U; ++i) {
+    EXPECT_STREQ(tt::fw::to_string(modes[i]), mode_names[i]);
+  }
+  EXPECT_STREQ(tt::fw::to_string(static_cast<Mode>(99)), "?");
+  const char* const event_names[] = {"none", "init_ok", "init_fail", "stop", "degrade",
+                                     "recovered", "engage", "disengage", "reset"};
+  for (std::size_t i = 0; i < tt::fw::kEventCount; ++i) {
+    EXPECT_STREQ(tt::fw::to_string(static_cast<Event>(i)), event_names[i]);
+  }
+  EXPECT_STREQ(tt::fw::to_string(Event::kCount), "?");
+}
+}  // namespace
