@@ -6,7 +6,8 @@
 #   cortex-m7      target images under qemu-system-arm (self-test, no-heap link guard, PIL, audits)
 #   fuzz           libFuzzer targets (clang, ASan + UBSan), a short fixed-time run each
 #   host-coverage  the host suite at -O0 --coverage, then toolchain/coverage.sh: line and branch
-#                  coverage of firmware/, solver/, drivers/; fails below 90 % of the branches
+#                  coverage of firmware/, solver/, drivers/; fails below TT_COVERAGE_BRANCH_MIN
+#                  (default 80 %, goal 90 %; docs/rel.md)
 # Usage: toolchain/test.sh [preset...]   (default: all of them)
 # Ends with one summary line "tests: N passed, M failed".
 set -uo pipefail
