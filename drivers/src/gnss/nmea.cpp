@@ -123,6 +123,11 @@ bool parse_time(Field fld, std::uint32_t& ms_of_day) noexcept {
   if (fld.n < 6U || !parse_decimal(fld, d, false)) {
     return false;
   }
+  // Exactly six digits before the decimal point ("12000.00" is not 01:20:00).
+  const std::size_t int_digits = d.dec > 0 ? fld.n - static_cast<std::size_t>(d.dec) - 1U : fld.n;
+  if (int_digits != 6U) {
+    return false;
+  }
   const std::int64_t scale = kPow10[d.dec];
   const std::int64_t whole = d.mant / scale;
   const std::int64_t frac = d.mant % scale;

@@ -165,3 +165,41 @@ TEST(Nmea, LeapSecondAndMillisecondRounding) {
 
 }  // namespace
 }  // namespace tt::drivers::gnss
+
+namespace tt::drivers::gnss {
+namespace {
+
+TEST(Nmea, MalformedFieldsOfEverySentenceType) {
+  // One malformed field at a time (checksums correct): each is a counted field error.
+  Message m;
+  const char* bad[] = {
+      "GPGGA,126000.00,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,",   // minute 60
+      "GPGGA,120075.00,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,",   // second 75
+      "GPGGA,12000.00,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,",    // 5-digit time (was 01:20:00)
+      "GPGGA,1200a0.00,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,",   // letter in time
+      "GPGGA,120000.00,-4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,",  // signed latitude
+      "GPGGA,120000.00,48x7.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,",   // letter in latitude
+      "GPGGA,120000.00,4807.038,N,01131.000,Q,1,08,0.9,545.4,M,46.9,M,,",   // lon hemisphere
+      "GPGGA,120000.00,4807.038,N,01160.000,E,1,08,0.9,545.4,M,46.9,M,,",   // lon minutes 60
+      "GPGGA,12000000.00,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,", // 8-digit time
+      "GPGGA,120000.00,4807.038,N,01131.000,E,1,08,0.9,5x5.4,M,46.9,M,,",   // letter in altitude
+      "GPGGA,120000.00,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,Q,,",   // geoid unit
+      "GPRMC,120000.00,A,4807.038,N,01131.000,E,0.0,,011325,,,A",           // month 13
+      "GPRMC,120000.00,A,4807.038,N,01131.000,E,0.0,,01012,,,A",            // short date
+      "GPRMC,120000.00,A,4807.038,N,01131.000,E,x.0,,010125,,,A",           // speed
+      "GPRMC,120000.00,A,4807.038,N,01131.000,E,0.0,400.0,010125,,,A",      // course 400
+      "GPRMC,120000.00,A,4807.038,S,01131.000,W,0.0,,000125,,,A",           // day 0
+      "GPHDT,12.5,M",                                                        // heading unit
+      "GPHDT,x,T",                                                           // heading number
+  };
+  std::size_t field_errors = 0U;
+  for (const char* b : bad) {
+    const DecodeStatus st = dec(with_cs(b), m);
+    EXPECT_NE(st, DecodeStatus::kOk) << b;
+    field_errors += st == DecodeStatus::kFieldError ? 1U : 0U;
+  }
+  EXPECT_EQ(field_errors, sizeof bad / sizeof bad[0]);
+}
+
+}  // namespace
+}  // namespace tt::drivers::gnss
