@@ -405,8 +405,14 @@ def md_to_html(md):
 def reliability_sections(report_dir):
     """Fault campaign and soak (issue 9, docs/rel.md): their Markdown tables, if the folder has
     them (`field_run campaign -o DIR`, `field_run soak -o DIR`)."""
+    return included_sections(report_dir, ("campaign.md", "soak.md"))
+
+
+def included_sections(report_dir, names):
+    """Markdown files of the report folder made by other tools (campaign, soak, the PIL agreement
+    of `ctest --preset cortex-m7 -R m7.pil_agreement`), each demoted one heading level."""
     md = []
-    for name in ("campaign.md", "soak.md"):
+    for name in names:
         path = os.path.join(report_dir, name)
         if os.path.exists(path):
             with open(path) as f:
@@ -462,6 +468,7 @@ def build(report_dir):
         if r is not main:
             md += [f"### Timing audit, {LABEL.get(k, k)}", "", timing_table(r), ""]
     md += ["## Schedulability per target", "", schedulability_section(main, report_dir), ""]
+    md += included_sections(report_dir, ("pil-agreement.md",))
     md += reliability_sections(report_dir)
     text = "\n".join(md)
     md_text = text

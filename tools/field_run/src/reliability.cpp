@@ -173,10 +173,11 @@ std::vector<CampaignCase> campaign_cases(double t0) {
   {
     auto s = fault(FT::SteerSensorStuck, t0, 10.0);
     s.tractor = false;
-    v.push_back(counted_case("joint_stuck", "trailer joint sensor frozen for 10 s (joint resting at its limit)", {s},
-                             "est_ctrl_cycles",
-                             "not observable at rest: the driver's stuck check is armed only while the joint valve is "
-                             "driven beyond half scale for 1.5 s; no mode change, commands bounded (gap, docs/rel.md)"));
+    v.push_back(mode_case("joint_stuck", "trailer joint sensor frozen for 10 s while the joint is steered", {s},
+                          M::SafeStop, 5.0, true, false,
+                          "the reading does not follow the drawbar valve: the driver's stuck check (valve beyond half "
+                          "scale for 1.5 s, reading unchanged) flags a sensor fault -> DEGRADED, SAFE_STOP within 5 s, "
+                          "latched (a joint at rest with its valve idle is not observable: docs/rel.md)"));
     auto o = fault(FT::SteerSensorOffset, t0, 10.0);
     o.offset = 2.0 * 3.14159265358979 / 180.0;
     v.push_back(counted_case("steer_offset", "+2 deg zero offset on the steering potentiometer for 10 s", {o},
