@@ -15,7 +15,6 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <string>
 #include <vector>
 
@@ -48,10 +47,12 @@ std::vector<Input> load_corpus(const char* fuzzer) {
     if (!e.is_regular_file()) {
       continue;
     }
-    std::ifstream in(e.path(), std::ios::binary);
     Input i;
     i.name = e.path().filename().string();
-    i.data.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    i.data.resize(static_cast<std::size_t>(e.file_size()));
+    std::ifstream in(e.path(), std::ios::binary);
+    in.read(reinterpret_cast<char*>(i.data.data()), static_cast<std::streamsize>(i.data.size()));
+    EXPECT_EQ(static_cast<std::size_t>(in.gcount()), i.data.size()) << i.name;
     out.push_back(std::move(i));
   }
   return out;
