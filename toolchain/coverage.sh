@@ -5,13 +5,13 @@
 # has no exceptions; the remaining throw edges come from inlined library code).
 # Writes build/host-coverage/coverage/{summary.txt,summary.json,<folder>.txt} and fails if branch
 # coverage of the three folders together is below TT_COVERAGE_BRANCH_MIN. The goal is 90 %; the
-# default gate is 80 % (measured 81.8 % when the stage was added, docs/rel.md): a ratchet that
+# default gate is 86 % (measured 87.5 % with the corpus replay and solver fault tests, docs/cov.md; 81.8 % when the stage was added, docs/rel.md): a ratchet that
 # stops regressions while the remainder listed in docs/rel.md is tested. Raise it as tests land.
 # Usage: toolchain/coverage.sh [build dir]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build/host-coverage}
-min=${TT_COVERAGE_BRANCH_MIN:-80}
+min=${TT_COVERAGE_BRANCH_MIN:-86}
 out="$build/coverage"
 mkdir -p "$out"
 common=(-r . "$build" -j "${TT_JOBS:-2}" --exclude-throw-branches --exclude-unreachable-branches

@@ -14,6 +14,7 @@ namespace {
 
 constexpr std::uint32_t kTowDnu = 4294967295U;
 constexpr std::uint16_t kWncDnu = 65535U;
+constexpr float kMaxSpeedMps = 500.0F;  // the receivers' own dynamic limit
 constexpr std::uint16_t kU2Dnu = 65535U;
 constexpr std::uint8_t kU1Dnu = 255U;
 constexpr std::uint32_t kMsPerWeek = 604800000U;
@@ -133,6 +134,11 @@ DecodeStatus decode_sbf(const std::uint8_t* b, std::size_t len, Message& out) no
   const float v1 = le::f32(b + 44);
   const float v2 = le::f32(b + 48);
   const float cog = le::f32(b + 56);
+  // A checksum-valid block with an impossible velocity or course is a field error, not a fix.
+  if ((!dnu_f(v1) && !(std::fabs(v1) <= kMaxSpeedMps)) || (!dnu_f(v2) && !(std::fabs(v2) <= kMaxSpeedMps)) ||
+      (!dnu_f(cog) && !(cog >= 0.0F && cog <= 360.0F))) {
+    return DecodeStatus::kFieldError;
+  }
   if (!dnu_f(v1) && !dnu_f(v2)) {
     if (geodetic) {
       fix.speed_mps = std::sqrt(v1 * v1 + v2 * v2);

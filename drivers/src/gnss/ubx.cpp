@@ -17,6 +17,8 @@ constexpr std::uint32_t kMsPerDay = 86400000U;
 constexpr std::uint32_t kMsPerWeek = 604800000U;
 constexpr std::int32_t kMaxLat = 900000000;   // 1e-7 deg
 constexpr std::int32_t kMaxLon = 1800000000;  // 1e-7 deg
+constexpr std::int32_t kMaxSpeedMmps = 500000;    // 500 m/s: the receivers' own dynamic limit
+constexpr std::int32_t kMaxHeadMot = 36000000;    // 360 deg in 1e-5 deg
 
 /// iTOW [ms] into the message; false when beyond one week.
 bool set_itow(std::uint32_t itow, Message& m) noexcept {
@@ -109,6 +111,9 @@ DecodeStatus decode_nav_pvt(const std::uint8_t* p, Message& m) noexcept {
   set_accuracy(static_cast<double>(le::u32(p + 40)) * 1.0e-3, static_cast<double>(le::u32(p + 44)) * 1.0e-3, fix);
   const std::int32_t g_speed = le::i32(p + 60);   // mm/s
   const std::int32_t head_mot = le::i32(p + 64);  // 1e-5 deg
+  if (g_speed > kMaxSpeedMmps || head_mot < 0 || head_mot > kMaxHeadMot) {
+    return DecodeStatus::kFieldError;  // a checksum-valid frame with an impossible velocity
+  }
   if (g_speed >= 0) {
     fix.speed_mps = static_cast<float>(static_cast<double>(g_speed) * 1.0e-3);
     fix.course_deg = static_cast<float>(static_cast<double>(head_mot) * 1.0e-5);

@@ -184,5 +184,43 @@ TEST(Sbf, LatitudeOutOfRangeIsAFieldError) {
   EXPECT_EQ(decode_sbf(b.data(), b.size(), m), DecodeStatus::kFieldError);
 }
 
+// A frame that passes its checksum but carries an impossible velocity or course is rejected as a
+// field error (counted by the driver), never published as a fix: a corrupt receiver must not steer.
+TEST(Ubx, ImpossibleSpeedOrCourseIsAFieldError) {
+  Message m;
+  GnssFix f = sample_fix(FixQuality::kRtkFixed);
+  f.course_deg = 359.5F;
+  ASSERT_EQ(decode_ubx_frame(board::sim::ubx_nav_pvt(f, 1000U), m), DecodeStatus::kOk);
+  EXPECT_NEAR(static_cast<double>(m.fix.course_deg), 359.5, 1e-4);
+  f.course_deg = 400.0F;
+  EXPECT_EQ(decode_ubx_frame(board::sim::ubx_nav_pvt(f, 1000U), m), DecodeStatus::kFieldError);
+  f.course_deg = -10.0F;
+  EXPECT_EQ(decode_ubx_frame(board::sim::ubx_nav_pvt(f, 1000U), m), DecodeStatus::kFieldError);
+  f = sample_fix(FixQuality::kRtkFixed);
+  f.speed_mps = 600.0F;
+  EXPECT_EQ(decode_ubx_frame(board::sim::ubx_nav_pvt(f, 1000U), m), DecodeStatus::kFieldError);
+  f.speed_mps = 499.0F;
+  EXPECT_EQ(decode_ubx_frame(board::sim::ubx_nav_pvt(f, 1000U), m), DecodeStatus::kOk);
+}
+
+TEST(Sbf, ImpossibleSpeedOrCourseIsAFieldError) {
+  Message m;
+  for (const bool geodetic : {true, false}) {
+    GnssFix f = sample_fix(FixQuality::kRtkFixed);
+    const auto block = [&](const GnssFix& x) {
+      return geodetic ? board::sim::sbf_pvt_geodetic(x, 2U) : board::sim::sbf_pvt_cartesian(x, 2U);
+    };
+    Bytes b = block(f);
+    ASSERT_EQ(decode_sbf(b.data(), b.size(), m), DecodeStatus::kOk) << geodetic;
+    f.course_deg = 361.0F;
+    b = block(f);
+    EXPECT_EQ(decode_sbf(b.data(), b.size(), m), DecodeStatus::kFieldError) << geodetic;
+    f = sample_fix(FixQuality::kRtkFixed);
+    f.speed_mps = 1.0e20F;  // squares overflow a float without the check
+    b = block(f);
+    EXPECT_EQ(decode_sbf(b.data(), b.size(), m), DecodeStatus::kFieldError) << geodetic;
+  }
+}
+
 }  // namespace
 }  // namespace tt::drivers::gnss
