@@ -32,7 +32,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (r.ok()) {
     if (!tt::drivers::sensors::validate(g_out.calibration).ok() || !tt::drivers::can::validate(g_out.can, nullptr) ||
         !terminated(g_out.can_interface) || !terminated(g_out.gnss_device) || !terminated(g_out.path_file) ||
-        !terminated(g_out.adc_pot_path) || !terminated(g_out.adc_drawbar_path) || g_out.origin.lat_deg > 90.0 ||
+        !terminated(g_out.adc_pot_path) || !terminated(g_out.adc_drawbar_path) || !terminated(g_out.adc_hitch_path) ||
+        g_out.calibration.hitch_fitted > 1U || g_out.origin.lat_deg > 90.0 ||
         g_out.origin.lat_deg < -90.0) {
       std::abort();
     }

@@ -11,10 +11,12 @@ enum class Key : std::uint8_t {
   CalCrc,
   PotFullScale, PotOpenBelow, PotShortAbove, PotOffset, PotGain, PotTable, PotMaxAngle, PotRecovery,
   BarFullScale, BarMinValid, BarMaxValid, BarZero, BarGain, BarMaxAngle, BarStuckBand, BarStuckSamples, BarRecovery,
+  HitFitted,
+  HitFullScale, HitMinValid, HitMaxValid, HitZero, HitGain, HitMaxAngle, HitStuckBand, HitStuckSamples, HitRecovery,
   CanInterface, CanOwn, CanValve, CanPeriod, CanInfoTimeout, CanTxFault,
   DaId, DaMin, DaMax, DaRawPerUnit, DaRawOffset, DaPeriod,
   PaId, PaMin, PaMax, PaRawPerUnit, PaRawOffset, PaPeriod,
-  GnssDevice, GnssBaud, AdcPotPath, AdcBarPath,
+  GnssDevice, GnssBaud, AdcPotPath, AdcBarPath, AdcHitchPath,
   OriginLat, OriginLon, OriginHeight, PathFile,
   RtTick, RtPriority, RtLock,
   Count
@@ -26,6 +28,11 @@ struct KeyDef {
 };
 
 constexpr std::size_t kKeyCount = static_cast<std::size_t>(Key::Count);
+constexpr std::size_t index(Key k) noexcept { return static_cast<std::size_t>(k); }
+/// The drawbar and hitch blocks have the same keys in the same order (InductiveCalibration).
+constexpr std::size_t kInductiveKeys = index(Key::BarRecovery) - index(Key::BarFullScale) + 1U;
+static_assert(index(Key::HitRecovery) - index(Key::HitFullScale) + 1U == kInductiveKeys, "same block layout");
+static_assert(kInductiveKeys == 9U, "set_inductive() handles the nine InductiveCalibration fields");
 constexpr KeyDef kKeys[kKeyCount] = {
     {"calibration.crc32", true},
     {"pot.adc_full_scale", false}, {"pot.open_circuit_below", false}, {"pot.short_circuit_above", false},
@@ -34,6 +41,10 @@ constexpr KeyDef kKeys[kKeyCount] = {
     {"drawbar.adc_full_scale", false}, {"drawbar.min_valid_counts", false}, {"drawbar.max_valid_counts", false},
     {"drawbar.zero_counts", true}, {"drawbar.gain_deg_per_count", true}, {"drawbar.max_abs_angle_deg", false},
     {"drawbar.stuck_band_counts", false}, {"drawbar.stuck_samples", false}, {"drawbar.recovery_samples", false},
+    {"hitch.fitted", false},  // hitch.zero_counts / .gain_deg_per_count: required when fitted (finish())
+    {"hitch.adc_full_scale", false}, {"hitch.min_valid_counts", false}, {"hitch.max_valid_counts", false},
+    {"hitch.zero_counts", false}, {"hitch.gain_deg_per_count", false}, {"hitch.max_abs_angle_deg", false},
+    {"hitch.stuck_band_counts", false}, {"hitch.stuck_samples", false}, {"hitch.recovery_samples", false},
     {"can.interface", true}, {"can.own_address", true}, {"can.valve_address", true},
     {"can.command_period_us", false}, {"can.info_timeout_us", false}, {"can.tx_fault_after", false},
     {"drawbar_actuator.can_id", true}, {"drawbar_actuator.min_command", false},
@@ -43,6 +54,7 @@ constexpr KeyDef kKeys[kKeyCount] = {
     {"pedal_actuator.max_command", false}, {"pedal_actuator.raw_per_unit", false},
     {"pedal_actuator.raw_offset", false}, {"pedal_actuator.period_us", false},
     {"gnss.device", true}, {"gnss.baud", true}, {"adc.pot_path", false}, {"adc.drawbar_path", false},
+    {"adc.hitch_path", false},
     {"origin.lat_deg", true}, {"origin.lon_deg", true}, {"origin.height_m", false}, {"path.file", true},
     {"rt.tick_period_us", false}, {"rt.priority", false}, {"rt.lock_memory", false},
 };
@@ -345,6 +357,14 @@ class Parser {
         error_z(ConfigErrorKind::MissingKey, kKeys[i].name, nullptr, "required key missing");
       }
     }
+    if (cfg_.calibration.hitch_fitted == 1U) {
+      constexpr Key kHitchRequired[2] = {Key::HitZero, Key::HitGain};
+      for (const Key k : kHitchRequired) {
+        if (!seen_[index(k)]) {
+          error_z(ConfigErrorKind::MissingKey, kKeys[index(k)].name, nullptr, "required when hitch.fitted = 1");
+        }
+      }
+    }
     if (res_.error_count != 0U) {
       return;
     }
@@ -365,9 +385,13 @@ class Parser {
     if (!p.ok()) {
       error_z(ConfigErrorKind::Invalid, p.field, nullptr, "calibration value out of range");
     }
-    const sensors::CalCheck d = sensors::check_ranges(cfg_.calibration.drawbar);
+    const sensors::CalCheck d = sensors::check_ranges(cfg_.calibration.drawbar, sensors::InductiveSensor::Drawbar);
     if (!d.ok()) {
       error_z(ConfigErrorKind::Invalid, d.field, nullptr, "calibration value out of range");
+    }
+    const sensors::CalCheck h = sensors::check_ranges(cfg_.calibration.hitch, sensors::InductiveSensor::Hitch);
+    if (!h.ok()) {
+      error_z(ConfigErrorKind::Invalid, h.field, nullptr, "calibration value out of range");
     }
     if (sensors::compute_crc(cfg_.calibration) != file_crc_) {
       error_z(ConfigErrorKind::CrcMismatch, "calibration.crc32", nullptr,
@@ -469,9 +493,32 @@ class Parser {
     p.table_points = static_cast<std::uint8_t>(n);
   }
 
+  /// Field `f` (0..kInductiveKeys-1, in InductiveCalibration order) of a drawbar / hitch block.
+  void set_inductive(sensors::InductiveCalibration& c, std::size_t f, std::uint32_t no, Slice key, Slice v) noexcept {
+    switch (f) {
+      case 0U: set_int(c.adc_full_scale, v, 1, 65535, no, key); break;
+      case 1U: set_int(c.min_valid_counts, v, 0, 65535, no, key); break;
+      case 2U: set_int(c.max_valid_counts, v, 0, 65535, no, key); break;
+      case 3U: set_int(c.zero_counts, v, 0, 65535, no, key); break;
+      case 4U: set_q16(c.gain_deg_per_count, v, no, key); break;
+      case 5U: set_q16(c.max_abs_angle_deg, v, no, key); break;
+      case 6U: set_int(c.stuck_band_counts, v, 0, 1000, no, key); break;
+      case 7U: set_int(c.stuck_samples, v, 2, 65535, no, key); break;
+      case 8U: set_int(c.recovery_samples, v, 1, 100, no, key); break;
+      default: break;
+    }
+  }
+
   void apply(Key k, std::uint32_t no, Slice key, Slice v) noexcept {
+    if (k >= Key::BarFullScale && k <= Key::BarRecovery) {
+      set_inductive(cfg_.calibration.drawbar, index(k) - index(Key::BarFullScale), no, key, v);
+      return;
+    }
+    if (k >= Key::HitFullScale && k <= Key::HitRecovery) {
+      set_inductive(cfg_.calibration.hitch, index(k) - index(Key::HitFullScale), no, key, v);
+      return;
+    }
     sensors::PotCalibration& pot = cfg_.calibration.pot;
-    sensors::InductiveCalibration& bar = cfg_.calibration.drawbar;
     can::GuidanceLinkConfig& g = cfg_.can.guidance;
     can::ActuatorConfig& da = cfg_.can.drawbar;
     can::ActuatorConfig& pa = cfg_.can.pedal;
@@ -487,15 +534,7 @@ class Parser {
       case Key::PotTable: set_table(v, no, key); break;
       case Key::PotMaxAngle: set_q16(pot.max_abs_angle_deg, v, no, key); break;
       case Key::PotRecovery: set_int(pot.recovery_samples, v, 1, 100, no, key); break;
-      case Key::BarFullScale: set_int(bar.adc_full_scale, v, 1, 65535, no, key); break;
-      case Key::BarMinValid: set_int(bar.min_valid_counts, v, 0, 65535, no, key); break;
-      case Key::BarMaxValid: set_int(bar.max_valid_counts, v, 0, 65535, no, key); break;
-      case Key::BarZero: set_int(bar.zero_counts, v, 0, 65535, no, key); break;
-      case Key::BarGain: set_q16(bar.gain_deg_per_count, v, no, key); break;
-      case Key::BarMaxAngle: set_q16(bar.max_abs_angle_deg, v, no, key); break;
-      case Key::BarStuckBand: set_int(bar.stuck_band_counts, v, 0, 1000, no, key); break;
-      case Key::BarStuckSamples: set_int(bar.stuck_samples, v, 2, 65535, no, key); break;
-      case Key::BarRecovery: set_int(bar.recovery_samples, v, 1, 100, no, key); break;
+      case Key::HitFitted: set_int(cfg_.calibration.hitch_fitted, v, 0, 1, no, key); break;
       case Key::CanInterface: set_str(cfg_.can_interface, v, no, key); break;
       case Key::CanOwn: set_int(g.own_address, v, 0, 253, no, key); break;
       case Key::CanValve: set_int(g.valve_address, v, 0, 253, no, key); break;
@@ -529,6 +568,7 @@ class Parser {
       }
       case Key::AdcPotPath: set_str(cfg_.adc_pot_path, v, no, key); break;
       case Key::AdcBarPath: set_str(cfg_.adc_drawbar_path, v, no, key); break;
+      case Key::AdcHitchPath: set_str(cfg_.adc_hitch_path, v, no, key); break;
       case Key::OriginLat: set_f64(cfg_.origin.lat_deg, v, -90.0, 90.0, no, key); break;
       case Key::OriginLon: set_f64(cfg_.origin.lon_deg, v, -180.0, 180.0, no, key); break;
       case Key::OriginHeight: set_f64(cfg_.origin.height_m, v, -1000.0, 10000.0, no, key); break;

@@ -124,7 +124,7 @@ AngleSample SteeringPotentiometer::update(const hal::AdcReading& r) noexcept {
 }
 
 bool DrawbarAngleSensor::configure(const InductiveCalibration& cal) noexcept {
-  if (!check_ranges(cal).ok()) {
+  if (!check_ranges(cal, InductiveSensor::Drawbar).ok()) {  // the same ranges for either role
     calibrated_ = false;
     return false;
   }
@@ -205,6 +205,21 @@ CalCheck configure_sensors(const CalibrationRecord& rec, SteeringPotentiometer& 
     pot.unconfigure();
     drawbar.unconfigure();
     return c.ok() ? CalCheck{CalStatus::BadField, "sensors"} : c;
+  }
+  return c;
+}
+
+CalCheck configure_sensors(const CalibrationRecord& rec, SteeringPotentiometer& pot, DrawbarAngleSensor& drawbar,
+                           DrawbarAngleSensor& hitch) noexcept {
+  hitch.unconfigure();
+  const CalCheck c = configure_sensors(rec, pot, drawbar);
+  if (!c.ok() || rec.hitch_fitted == 0U) {
+    return c;  // no hitch sensor: it stays NotCalibrated, beta invalid
+  }
+  if (!hitch.configure(rec.hitch)) {
+    pot.unconfigure();
+    drawbar.unconfigure();
+    return CalCheck{CalStatus::BadField, "sensors"};
   }
   return c;
 }

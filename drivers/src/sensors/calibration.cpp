@@ -41,6 +41,31 @@ constexpr fx::Q16_16 kMaxGain = fx::Q16_16::from_int(1);  // deg per count
 
 bool gain_ok(fx::Q16_16 g) noexcept { return g.raw != 0 && fx::abs_sat(g) <= kMaxGain; }
 
+void write_inductive(Writer& w, const InductiveCalibration& d) noexcept {
+  w.u32(d.adc_full_scale);
+  w.u32(d.min_valid_counts);
+  w.u32(d.max_valid_counts);
+  w.i32(d.zero_counts);
+  w.q(d.gain_deg_per_count);
+  w.q(d.max_abs_angle_deg);
+  w.u16(d.stuck_band_counts);
+  w.u16(d.stuck_samples);
+  w.u8(d.recovery_samples);
+}
+
+/// Field names of an inductive block, one row per InductiveSensor (static text for CalCheck).
+enum Field : std::uint8_t {
+  kFullScale, kMinValid, kMaxValid, kZero, kGain, kMaxAbsAngle, kStuckBand, kStuckSamples, kRecovery, kFieldCount
+};
+constexpr const char* kInductiveNames[2][kFieldCount] = {
+    {"drawbar.adc_full_scale", "drawbar.min_valid_counts", "drawbar.max_valid_counts", "drawbar.zero_counts",
+     "drawbar.gain_deg_per_count", "drawbar.max_abs_angle_deg", "drawbar.stuck_band_counts",
+     "drawbar.stuck_samples", "drawbar.recovery_samples"},
+    {"hitch.adc_full_scale", "hitch.min_valid_counts", "hitch.max_valid_counts", "hitch.zero_counts",
+     "hitch.gain_deg_per_count", "hitch.max_abs_angle_deg", "hitch.stuck_band_counts", "hitch.stuck_samples",
+     "hitch.recovery_samples"},
+};
+
 }  // namespace
 
 void serialize(const CalibrationRecord& rec, std::uint8_t (&out)[kCalibrationBytes]) noexcept {
@@ -60,16 +85,9 @@ void serialize(const CalibrationRecord& rec, std::uint8_t (&out)[kCalibrationByt
   }
   w.q(p.max_abs_angle_deg);
   w.u8(p.recovery_samples);
-  const InductiveCalibration& d = rec.drawbar;
-  w.u32(d.adc_full_scale);
-  w.u32(d.min_valid_counts);
-  w.u32(d.max_valid_counts);
-  w.i32(d.zero_counts);
-  w.q(d.gain_deg_per_count);
-  w.q(d.max_abs_angle_deg);
-  w.u16(d.stuck_band_counts);
-  w.u16(d.stuck_samples);
-  w.u8(d.recovery_samples);
+  write_inductive(w, rec.drawbar);
+  w.u8(rec.hitch_fitted);
+  write_inductive(w, rec.hitch);
 }
 
 std::uint32_t compute_crc(const CalibrationRecord& rec) noexcept {
@@ -131,34 +149,35 @@ CalCheck check_ranges(const PotCalibration& p) noexcept {
   return kOk;
 }
 
-CalCheck check_ranges(const InductiveCalibration& c) noexcept {
+CalCheck check_ranges(const InductiveCalibration& c, InductiveSensor which) noexcept {
+  const char* const(&name)[kFieldCount] = kInductiveNames[which == InductiveSensor::Hitch ? 1U : 0U];
   if (c.adc_full_scale < 255U || c.adc_full_scale > kMaxFullScale) {
-    return bad("drawbar.adc_full_scale");
+    return bad(name[kFullScale]);
   }
   if (c.min_valid_counts >= c.max_valid_counts) {
-    return bad("drawbar.min_valid_counts");
+    return bad(name[kMinValid]);
   }
   if (c.max_valid_counts > c.adc_full_scale) {
-    return bad("drawbar.max_valid_counts");
+    return bad(name[kMaxValid]);
   }
   if (c.zero_counts < static_cast<std::int32_t>(c.min_valid_counts) ||
       c.zero_counts > static_cast<std::int32_t>(c.max_valid_counts)) {
-    return bad("drawbar.zero_counts");
+    return bad(name[kZero]);
   }
   if (!gain_ok(c.gain_deg_per_count)) {
-    return bad("drawbar.gain_deg_per_count");
+    return bad(name[kGain]);
   }
   if (!(c.max_abs_angle_deg > fx::Q16_16::zero()) || c.max_abs_angle_deg > kMaxAngle) {
-    return bad("drawbar.max_abs_angle_deg");
+    return bad(name[kMaxAbsAngle]);
   }
   if (c.stuck_band_counts > 1000U) {
-    return bad("drawbar.stuck_band_counts");
+    return bad(name[kStuckBand]);
   }
   if (c.stuck_samples < 2U) {
-    return bad("drawbar.stuck_samples");
+    return bad(name[kStuckSamples]);
   }
   if (c.recovery_samples == 0U || c.recovery_samples > 100U) {
-    return bad("drawbar.recovery_samples");
+    return bad(name[kRecovery]);
   }
   return kOk;
 }
@@ -177,7 +196,14 @@ CalCheck validate(const CalibrationRecord& rec) noexcept {
   if (!p.ok()) {
     return p;
   }
-  return check_ranges(rec.drawbar);
+  const CalCheck d = check_ranges(rec.drawbar, InductiveSensor::Drawbar);
+  if (!d.ok()) {
+    return d;
+  }
+  if (rec.hitch_fitted > 1U) {
+    return bad("hitch.fitted");
+  }
+  return check_ranges(rec.hitch, InductiveSensor::Hitch);
 }
 
 const char* to_string(CalStatus s) noexcept {

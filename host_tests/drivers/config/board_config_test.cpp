@@ -59,6 +59,9 @@ TEST(BoardConfig, ExampleFileIsValid) {
   EXPECT_EQ(cfg.calibration.pot.offset_counts, 2048);
   EXPECT_EQ(cfg.calibration.pot.gain_deg_per_count, Q16_16::from_raw(1600));  // 0.0244140625 exactly
   EXPECT_EQ(cfg.calibration.drawbar.stuck_samples, 50U);
+  EXPECT_EQ(cfg.calibration.hitch_fitted, 0U);  // shipped without a hitch sensor
+  EXPECT_EQ(cfg.calibration.version, 2U);
+  EXPECT_STREQ(cfg.adc_hitch_path, "/sys/bus/iio/devices/iio:device0/in_voltage2_raw");
   EXPECT_TRUE(tt::drivers::sensors::validate(cfg.calibration).ok());
   EXPECT_STREQ(cfg.can_interface, "can0");
   EXPECT_EQ(cfg.can.guidance.own_address, 0x2CU);
@@ -172,4 +175,90 @@ TEST(BoardConfig, GarbageInputIsBounded) {
   EXPECT_EQ(r2.error_count, c::kMaxErrors);
   EXPECT_GT(r2.errors_dropped, 0U);
   EXPECT_EQ(c::parse_board_config(nullptr, 0U, cfg).error_count, 1U);
+}
+
+namespace {
+/// `t` with its calibration.crc32 line replaced by the CRC of what `t` parses to.
+std::string resealed(const std::string& t) {
+  static c::BoardConfig tmp;
+  static_cast<void>(parse(t, tmp));
+  char line[64];
+  std::snprintf(line, sizeof line, "calibration.crc32 = 0x%08X", c::calibration_crc(tmp));
+  return with(t, "calibration.crc32", line);
+}
+}  // namespace
+
+TEST(BoardConfig, HitchNotFittedParsesWithoutHitchKeys) {
+  static c::BoardConfig cfg;
+  // Neither hitch.fitted nor any hitch key: not fitted is the default.
+  std::string t = with(example(), "hitch.fitted", "# removed");
+  t = with(t, "adc.hitch_path", "# removed");
+  const c::ConfigResult r = parse(t, cfg);
+  ASSERT_TRUE(r.ok()) << dump(r);  // the hitch defaults are part of the shipped CRC
+  EXPECT_EQ(cfg.calibration.hitch_fitted, 0U);
+  EXPECT_TRUE(tt::drivers::sensors::validate(cfg.calibration).ok());
+}
+
+TEST(BoardConfig, HitchFittedRequiresZeroAndGain) {
+  static c::BoardConfig cfg;
+  const std::string t = with(example(), "hitch.fitted", "hitch.fitted = 1");
+  const c::ConfigResult r = parse(t, cfg);
+  EXPECT_TRUE(has_error(r, c::ConfigErrorKind::MissingKey, "hitch.zero_counts")) << dump(r);
+  EXPECT_TRUE(has_error(r, c::ConfigErrorKind::MissingKey, "hitch.gain_deg_per_count")) << dump(r);
+  EXPECT_EQ(r.error_count, 2U) << dump(r);  // no CRC verdict on an incomplete calibration
+  EXPECT_EQ(r.errors[0].line, 0U);
+  EXPECT_STREQ(r.errors[0].message, "required when hitch.fitted = 1");
+  const c::ConfigResult r2 = parse(with(t, "# hitch.zero_counts", "hitch.zero_counts = 2048"), cfg);
+  EXPECT_TRUE(has_error(r2, c::ConfigErrorKind::MissingKey, "hitch.gain_deg_per_count")) << dump(r2);
+  EXPECT_EQ(r2.error_count, 1U) << dump(r2);
+}
+
+TEST(BoardConfig, HitchFittedCalibrationIsParsedSealedAndSeparate) {
+  static c::BoardConfig cfg;
+  static c::BoardConfig plain;
+  ASSERT_TRUE(parse(example(), plain).ok());
+  std::string t = with(example(), "hitch.fitted", "hitch.fitted = 1");
+  t = with(t, "# hitch.zero_counts", "hitch.zero_counts = 2000");
+  t = with(t, "# hitch.gain_deg_per_count", "hitch.gain_deg_per_count = 0.06103515625");
+  t += "hitch.min_valid_counts = 300\nhitch.max_valid_counts = 3800\nhitch.max_abs_angle_deg = 80\n"
+       "hitch.stuck_band_counts = 2\nhitch.stuck_samples = 60\nhitch.recovery_samples = 4\n"
+       "hitch.adc_full_scale = 4095\n";
+  t = with(t, "adc.hitch_path", "adc.hitch_path = /tmp/hitch_raw");
+  // The old CRC no longer matches: the hitch block is part of the record.
+  const c::ConfigResult stale = parse(t, cfg);
+  EXPECT_TRUE(has_error(stale, c::ConfigErrorKind::CrcMismatch, "calibration.crc32")) << dump(stale);
+  const c::ConfigResult r = parse(resealed(t), cfg);
+  ASSERT_TRUE(r.ok()) << dump(r);
+  const tt::drivers::sensors::InductiveCalibration& h = cfg.calibration.hitch;
+  EXPECT_EQ(cfg.calibration.hitch_fitted, 1U);
+  EXPECT_EQ(h.zero_counts, 2000);
+  EXPECT_EQ(h.gain_deg_per_count, Q16_16::from_raw(4000));
+  EXPECT_EQ(h.min_valid_counts, 300U);
+  EXPECT_EQ(h.max_valid_counts, 3800U);
+  EXPECT_EQ(h.max_abs_angle_deg, Q16_16::from_int(80));
+  EXPECT_EQ(h.stuck_band_counts, 2U);
+  EXPECT_EQ(h.stuck_samples, 60U);
+  EXPECT_EQ(h.recovery_samples, 4U);
+  EXPECT_STREQ(cfg.adc_hitch_path, "/tmp/hitch_raw");
+  // The drawbar block is untouched by the hitch keys.
+  EXPECT_EQ(cfg.calibration.drawbar.zero_counts, plain.calibration.drawbar.zero_counts);
+  EXPECT_EQ(cfg.calibration.drawbar.gain_deg_per_count, plain.calibration.drawbar.gain_deg_per_count);
+  EXPECT_EQ(cfg.calibration.drawbar.stuck_samples, plain.calibration.drawbar.stuck_samples);
+  EXPECT_TRUE(tt::drivers::sensors::validate(cfg.calibration).ok());
+  EXPECT_NE(c::calibration_crc(cfg), c::calibration_crc(plain));
+}
+
+TEST(BoardConfig, HitchFieldsAreCheckedUnderTheirOwnNames) {
+  static c::BoardConfig cfg;
+  const c::ConfigResult f2 = parse(with(example(), "hitch.fitted", "hitch.fitted = 2"), cfg);
+  EXPECT_TRUE(has_error(f2, c::ConfigErrorKind::OutOfRange, "hitch.fitted")) << dump(f2);
+  std::string t = with(example(), "hitch.fitted", "hitch.fitted = 1");
+  t = with(t, "# hitch.zero_counts", "hitch.zero_counts = 100");  // below min_valid_counts (400)
+  t = with(t, "# hitch.gain_deg_per_count", "hitch.gain_deg_per_count = 0.06");
+  const c::ConfigResult r = parse(resealed(t), cfg);
+  EXPECT_TRUE(has_error(r, c::ConfigErrorKind::Invalid, "hitch.zero_counts")) << dump(r);
+  EXPECT_FALSE(has_error(r, c::ConfigErrorKind::Invalid, "drawbar.zero_counts")) << dump(r);
+  EXPECT_EQ(r.error_count, 1U) << dump(r);
+  const c::ConfigResult s1 = parse(t + "hitch.stuck_samples = 1\n", cfg);
+  EXPECT_TRUE(has_error(s1, c::ConfigErrorKind::OutOfRange, "hitch.stuck_samples")) << dump(s1);
 }

@@ -211,7 +211,9 @@ TEST(CorpusReplay, BoardConfigAcceptsOnlyValidConfigurations) {
   const std::vector<Input> corpus = load_corpus("fuzz_board_config");
   ASSERT_GE(corpus.size(), 20U) << "corpus missing under " << TT_FUZZ_CORPUS_DIR;
   std::size_t accepted = 0U;
+  std::size_t accepted_with_hitch = 0U;
   std::size_t rejected = 0U;
+  std::size_t crc_rejected = 0U;
   for (const Input& in : corpus) {
     SCOPED_TRACE(in.name);
     const char* text = reinterpret_cast<const char*>(in.data.data());
@@ -243,6 +245,10 @@ TEST(CorpusReplay, BoardConfigAcceptsOnlyValidConfigurations) {
       EXPECT_TRUE(terminated(g_out.path_file));
       EXPECT_TRUE(terminated(g_out.adc_pot_path));
       EXPECT_TRUE(terminated(g_out.adc_drawbar_path));
+      EXPECT_TRUE(terminated(g_out.adc_hitch_path));
+      EXPECT_LE(g_out.calibration.hitch_fitted, 1U);
+      EXPECT_EQ(g_out.calibration.version, tt::drivers::sensors::CalibrationRecord::kVersion);
+      accepted_with_hitch += g_out.calibration.hitch_fitted == 1U ? 1U : 0U;
       EXPECT_TRUE(in_range(g_out.origin.lat_deg, -90.0, 90.0));
       EXPECT_TRUE(in_range(g_out.origin.lon_deg, -180.0, 180.0));
       EXPECT_TRUE(std::isfinite(g_out.origin.height_m));
@@ -252,10 +258,16 @@ TEST(CorpusReplay, BoardConfigAcceptsOnlyValidConfigurations) {
     } else {
       ++rejected;
       EXPECT_GT(r.error_count, 0U);
+      crc_rejected += r.error_count == 1U && r.errors[0].kind == cfg::ConfigErrorKind::CrcMismatch ? 1U : 0U;
     }
   }
-  EXPECT_GT(accepted, 0U);  // the shipped steering.conf is part of the corpus
+  // Accepted: the shipped steering.conf and the resealed v2 seeds (docs/hitchcal.md), with and
+  // without a hitch sensor. Rejected: among others the v1-era files whose CRC no longer
+  // matches (the record grew the hitch block): a stale CRC alone is refused.
+  EXPECT_GT(accepted, 0U);
+  EXPECT_GT(accepted_with_hitch, 0U);
   EXPECT_GT(rejected, 0U);
+  EXPECT_GT(crc_rejected, 0U);
 }
 
 }  // namespace

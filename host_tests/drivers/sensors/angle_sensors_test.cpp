@@ -139,6 +139,36 @@ TEST(SensorsFromRecord, CrcBadRecordLeavesBothUncalibrated) {
   EXPECT_TRUE(pot.calibrated());
 }
 
+TEST(SensorsFromRecord, HitchConfiguredOnlyWhenFitted) {
+  s::CalibrationRecord rec{};
+  rec.hitch.zero_counts = 2000;
+  rec.hitch.gain_deg_per_count = Q16_16::from_double(0.06103515625);  // 4000 raw: exact
+  rec.hitch.recovery_samples = 1U;
+  s::seal(rec);
+  s::SteeringPotentiometer pot;
+  s::DrawbarAngleSensor bar;
+  s::DrawbarAngleSensor hitch;
+  // Not fitted: pot and drawbar work, the hitch sensor stays NotCalibrated (beta invalid).
+  ASSERT_TRUE(s::configure_sensors(rec, pot, bar, hitch).ok());
+  EXPECT_TRUE(pot.calibrated());
+  EXPECT_TRUE(bar.calibrated());
+  EXPECT_FALSE(hitch.calibrated());
+  EXPECT_EQ(hitch.update(ok(2100), false).fault, s::SensorFault::NotCalibrated);
+  // Fitted: the hitch sensor uses the record's hitch block, not the drawbar's.
+  rec.hitch_fitted = 1U;
+  s::seal(rec);
+  ASSERT_TRUE(s::configure_sensors(rec, pot, bar, hitch).ok());
+  ASSERT_TRUE(hitch.calibrated());
+  const s::AngleSample b = hitch.update(ok(2100), false);
+  EXPECT_TRUE(b.valid);
+  EXPECT_EQ(b.angle_deg, Q16_16::from_raw(100 * 4000));  // (2100 - 2000) counts * gain
+  // Unfitting it again (a resealed record) unconfigures the sensor.
+  rec.hitch_fitted = 0U;
+  s::seal(rec);
+  ASSERT_TRUE(s::configure_sensors(rec, pot, bar, hitch).ok());
+  EXPECT_FALSE(hitch.calibrated());
+}
+
 TEST(DrawbarSensor, ScalingRangeAndStuck) {
   s::InductiveCalibration cal{};
   cal.zero_counts = 2048;

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "drivers/sensors/angle_sensors.hpp"
+
 #include <cstring>
 
 namespace s = tt::drivers::sensors;
@@ -24,7 +26,7 @@ TEST(Calibration, DefaultSealedRecordIsValid) {
 TEST(Calibration, CrcCoversEveryFieldIncludingTheLast) {
   s::CalibrationRecord r = sealed();
   const std::uint32_t crc0 = r.crc32;
-  r.drawbar.recovery_samples = 4U;  // last serialised byte
+  r.hitch.recovery_samples = 4U;  // last serialised byte (v2)
   EXPECT_NE(s::compute_crc(r), crc0);
   EXPECT_EQ(s::validate(r).status, s::CalStatus::BadCrc);
   s::seal(r);
@@ -42,11 +44,22 @@ TEST(Calibration, CanonicalBytesAreLittleEndian) {
   EXPECT_EQ(b[1], 0x54U);
   EXPECT_EQ(b[2], 0x43U);  // 'C'
   EXPECT_EQ(b[3], 0x31U);  // '1'
-  EXPECT_EQ(b[4], 1U);     // version
+  EXPECT_EQ(b[4], 2U);     // version
   EXPECT_EQ(b[5], 0U);
   EXPECT_EQ(b[6], 0xFFU);  // pot.adc_full_scale = 4095
   EXPECT_EQ(b[7], 0x0FU);
-  EXPECT_EQ(b[s::kCalibrationBytes - 1U], r.drawbar.recovery_samples);
+  // v2 layout: ... drawbar block, hitch_fitted, hitch block (its recovery_samples last).
+  constexpr std::size_t kFitted = 4U + 2U + s::kPotCalibrationBytes + s::kInductiveCalibrationBytes;
+  EXPECT_EQ(s::kCalibrationBytes, 163U);
+  r.hitch_fitted = 1U;
+  r.hitch.recovery_samples = 7U;
+  r.hitch.adc_full_scale = 0x0102U;
+  s::serialize(r, b);
+  EXPECT_EQ(b[kFitted - 1U], r.drawbar.recovery_samples);
+  EXPECT_EQ(b[kFitted], 1U);
+  EXPECT_EQ(b[kFitted + 1U], 0x02U);  // hitch.adc_full_scale, little-endian
+  EXPECT_EQ(b[kFitted + 2U], 0x01U);
+  EXPECT_EQ(b[s::kCalibrationBytes - 1U], 7U);
 }
 
 TEST(Calibration, CorruptStorageIsRejected) {
@@ -54,7 +67,7 @@ TEST(Calibration, CorruptStorageIsRejected) {
   r.pot.offset_counts += 1;  // a flipped bit in storage
   EXPECT_EQ(s::validate(r).status, s::CalStatus::BadCrc);
   r = sealed();
-  r.version = 2U;
+  r.version = 3U;
   EXPECT_EQ(s::validate(r).status, s::CalStatus::BadVersion);
   r = sealed();
   r.magic = 0xDEADBEEFU;
@@ -92,6 +105,20 @@ TEST(Calibration, RangeChecksNameTheField) {
       {[](s::CalibrationRecord& r) { r.drawbar.zero_counts = 100; }, "drawbar.zero_counts"},
       {[](s::CalibrationRecord& r) { r.drawbar.stuck_samples = 1U; }, "drawbar.stuck_samples"},
       {[](s::CalibrationRecord& r) { r.drawbar.recovery_samples = 0U; }, "drawbar.recovery_samples"},
+      // The hitch block has the same checks, named after its own keys.
+      {[](s::CalibrationRecord& r) { r.hitch.adc_full_scale = 100U; }, "hitch.adc_full_scale"},
+      {[](s::CalibrationRecord& r) { r.hitch.min_valid_counts = 4000U; }, "hitch.min_valid_counts"},
+      {[](s::CalibrationRecord& r) { r.hitch.max_valid_counts = 5000U; }, "hitch.max_valid_counts"},
+      {[](s::CalibrationRecord& r) { r.hitch.zero_counts = 100; }, "hitch.zero_counts"},
+      {[](s::CalibrationRecord& r) { r.hitch.gain_deg_per_count = Q16_16::from_int(2); }, "hitch.gain_deg_per_count"},
+      {[](s::CalibrationRecord& r) { r.hitch.max_abs_angle_deg = Q16_16::zero(); }, "hitch.max_abs_angle_deg"},
+      {[](s::CalibrationRecord& r) { r.hitch.stuck_band_counts = 1001U; }, "hitch.stuck_band_counts"},
+      {[](s::CalibrationRecord& r) { r.hitch.stuck_samples = 1U; }, "hitch.stuck_samples"},
+      {[](s::CalibrationRecord& r) { r.hitch.recovery_samples = 0U; }, "hitch.recovery_samples"},
+      {[](s::CalibrationRecord& r) { r.hitch_fitted = 2U; }, "hitch.fitted"},
+      {[](s::CalibrationRecord& r) { r.hitch_fitted = 0xFFU; }, "hitch.fitted"},
+      // Fitted or not, the hitch block is range-checked.
+      {[](s::CalibrationRecord& r) { r.hitch_fitted = 1U; r.hitch.zero_counts = 3800; }, "hitch.zero_counts"},
   };
   for (const Case& c : cases) {
     s::CalibrationRecord r{};
@@ -102,4 +129,70 @@ TEST(Calibration, RangeChecksNameTheField) {
     ASSERT_NE(k.field, nullptr) << c.field;
     EXPECT_STREQ(k.field, c.field);
   }
+}
+
+TEST(Calibration, CrcChangesWhenAnyHitchFieldChanges) {
+  const s::CalibrationRecord base = sealed();
+  void (*const edits[])(s::CalibrationRecord&) = {
+      [](s::CalibrationRecord& r) { r.hitch_fitted = 1U; },
+      [](s::CalibrationRecord& r) { r.hitch.adc_full_scale = 4094U; },
+      [](s::CalibrationRecord& r) { r.hitch.min_valid_counts += 1U; },
+      [](s::CalibrationRecord& r) { r.hitch.max_valid_counts -= 1U; },
+      [](s::CalibrationRecord& r) { r.hitch.zero_counts += 1; },
+      [](s::CalibrationRecord& r) { r.hitch.gain_deg_per_count.raw += 1; },
+      [](s::CalibrationRecord& r) { r.hitch.max_abs_angle_deg.raw -= 1; },
+      [](s::CalibrationRecord& r) { r.hitch.stuck_band_counts = 1U; },
+      [](s::CalibrationRecord& r) { r.hitch.stuck_samples = 51U; },
+      [](s::CalibrationRecord& r) { r.hitch.recovery_samples = 4U; },
+  };
+  std::uint32_t seen[sizeof edits / sizeof edits[0]]{};
+  std::size_t i = 0U;
+  for (auto* edit : edits) {
+    s::CalibrationRecord r = base;
+    edit(r);
+    const std::uint32_t crc = s::compute_crc(r);
+    EXPECT_NE(crc, base.crc32) << "hitch edit " << i;
+    EXPECT_EQ(s::validate(r).status, s::CalStatus::BadCrc) << "hitch edit " << i;  // not resealed
+    s::seal(r);
+    EXPECT_TRUE(s::validate(r).ok()) << "hitch edit " << i;  // each edit is itself in range
+    seen[i] = crc;
+    ++i;
+  }
+  for (std::size_t a = 0U; a < i; ++a) {
+    for (std::size_t b = a + 1U; b < i; ++b) {
+      EXPECT_NE(seen[a], seen[b]) << a << " vs " << b;
+    }
+  }
+}
+
+TEST(Calibration, VersionOneRecordIsRejectedNotUpgraded) {
+  // A v1 record, even one sealed correctly over its own bytes, is refused: v2 added the hitch
+  // block, and an old record never silently becomes "hitch not fitted".
+  s::CalibrationRecord r{};
+  r.version = 1U;
+  s::seal(r);
+  EXPECT_EQ(s::validate(r).status, s::CalStatus::BadVersion);
+  EXPECT_EQ(s::validate(r).field, nullptr);
+  s::SteeringPotentiometer pot;
+  s::DrawbarAngleSensor bar;
+  s::DrawbarAngleSensor hitch;
+  EXPECT_EQ(s::configure_sensors(r, pot, bar, hitch).status, s::CalStatus::BadVersion);
+  EXPECT_FALSE(pot.calibrated());
+  EXPECT_FALSE(bar.calibrated());
+  EXPECT_FALSE(hitch.calibrated());
+  r.version = s::CalibrationRecord::kVersion;
+  s::seal(r);
+  EXPECT_TRUE(s::validate(r).ok());
+}
+
+TEST(Calibration, HitchNamesDoNotLeakIntoDrawbarChecks) {
+  s::InductiveCalibration c{};
+  c.zero_counts = 100;
+  const s::CalCheck d = s::check_ranges(c, s::InductiveSensor::Drawbar);
+  const s::CalCheck h = s::check_ranges(c, s::InductiveSensor::Hitch);
+  ASSERT_NE(d.field, nullptr);
+  ASSERT_NE(h.field, nullptr);
+  EXPECT_STREQ(d.field, "drawbar.zero_counts");
+  EXPECT_STREQ(h.field, "hitch.zero_counts");
+  EXPECT_TRUE(s::check_ranges(s::InductiveCalibration{}, s::InductiveSensor::Hitch).ok());
 }

@@ -32,6 +32,7 @@ struct BoardConfig {
   std::uint32_t gnss_baud = 115200U;
   char adc_pot_path[kPathMax] = "/sys/bus/iio/devices/iio:device0/in_voltage0_raw";
   char adc_drawbar_path[kPathMax] = "/sys/bus/iio/devices/iio:device0/in_voltage1_raw";
+  char adc_hitch_path[kPathMax] = "/sys/bus/iio/devices/iio:device0/in_voltage2_raw";  ///< opened only if fitted
   Origin origin{};
   char path_file[kPathMax] = "/etc/tt-steering/path.csv";
   std::uint32_t tick_period_us = 10000U;  ///< the 100 Hz loop

@@ -101,5 +101,10 @@ class DrawbarAngleSensor {
 /// invalid and every sample is counted as not_calibrated) and the check says why.
 [[nodiscard]] CalCheck configure_sensors(const CalibrationRecord& rec, SteeringPotentiometer& pot,
                                          DrawbarAngleSensor& drawbar) noexcept;
+/// As above, and the hitch-angle sensor: configured from `rec.hitch` only when
+/// `rec.hitch_fitted == 1`; otherwise (or on any failure) it is left NotCalibrated, so beta
+/// stays invalid.
+[[nodiscard]] CalCheck configure_sensors(const CalibrationRecord& rec, SteeringPotentiometer& pot,
+                                         DrawbarAngleSensor& drawbar, DrawbarAngleSensor& hitch) noexcept;
 
 }  // namespace tt::drivers::sensors

@@ -1,7 +1,8 @@
-// Calibration of the steering sensors: the front-wheel potentiometer and the inductive
-// drawbar-angle sensor. One record, range-checked and protected by a CRC-32 over its
-// canonical little-endian serialisation (so the CRC does not depend on struct padding or
-// the target's byte order).
+// Calibration of the steering sensors: the front-wheel potentiometer, the inductive
+// drawbar-angle sensor (trailer joint, delta_i) and the inductive hitch-angle sensor (beta,
+// tractor-to-drawbar at RJ1; optional: `hitch_fitted`). One record, range-checked and
+// protected by a CRC-32 over its canonical little-endian serialisation (so the CRC does not
+// depend on struct padding or the target's byte order). Record layout v2: docs/hitchcal.md.
 #pragma once
 
 #include <cstddef>
@@ -31,7 +32,8 @@ struct PotCalibration {
   std::uint8_t recovery_samples = 3U;  ///< good samples needed after a fault before valid again
 };
 
-/// Inductive drawbar-angle sensor (analogue output on an ADC channel).
+/// Inductive angle sensor (analogue output on an ADC channel): the drawbar joint sensor and
+/// the hitch sensor use the same calibration form.
 struct InductiveCalibration {
   std::uint32_t adc_full_scale = 4095U;
   std::uint32_t min_valid_counts = 400U;   ///< below: signal lost (e.g. 4-20 mA loop open)
@@ -44,19 +46,32 @@ struct InductiveCalibration {
   std::uint8_t recovery_samples = 3U;
 };
 
+/// Version 2 added the hitch sensor (`hitch_fitted`, `hitch`). A record of any other version
+/// (in particular a version-1 record) is rejected as BadVersion: there is no silent upgrade,
+/// the sensors must be recommissioned.
 struct CalibrationRecord {
   static constexpr std::uint32_t kMagic = 0x31435454U;  // "TTC1" little-endian
-  static constexpr std::uint16_t kVersion = 1U;
+  static constexpr std::uint16_t kVersion = 2U;
   std::uint32_t magic = kMagic;
   std::uint16_t version = kVersion;
   PotCalibration pot{};
   InductiveCalibration drawbar{};
-  std::uint32_t crc32 = 0U;  ///< CRC-32 (IEEE) of serialize() output
+  std::uint8_t hitch_fitted = 0U;  ///< 0 = no hitch sensor (beta invalid), 1 = fitted; else BadField
+  InductiveCalibration hitch{};    ///< range-checked whether fitted or not (see validate())
+  std::uint32_t crc32 = 0U;        ///< CRC-32 (IEEE) of serialize() output
 };
 
-/// Size of the canonical serialisation (without the CRC field).
-inline constexpr std::size_t kCalibrationBytes = 4U + 2U + (4U * 5U + 1U + kMaxCalPoints * 8U + 4U + 1U) +
-                                                 (4U * 6U + 2U + 2U + 1U);
+/// Canonical bytes of one block.
+inline constexpr std::size_t kPotCalibrationBytes = 4U * 5U + 1U + kMaxCalPoints * 8U + 4U + 1U;  // 98
+inline constexpr std::size_t kInductiveCalibrationBytes = 4U * 6U + 2U + 2U + 1U;                 // 29
+/// Size of the canonical serialisation (without the CRC field): magic, version, pot, drawbar,
+/// hitch_fitted, hitch (v2: 163 bytes).
+inline constexpr std::size_t kCalibrationBytes =
+    4U + 2U + kPotCalibrationBytes + kInductiveCalibrationBytes + 1U + kInductiveCalibrationBytes;
+static_assert(kCalibrationBytes == 163U, "record layout v2 (docs/hitchcal.md)");
+
+/// Which inductive sensor a calibration block belongs to (names the fields in CalCheck).
+enum class InductiveSensor : std::uint8_t { Drawbar = 0U, Hitch = 1U };
 
 enum class CalStatus : std::uint8_t { Ok = 0U, BadMagic, BadVersion, BadCrc, BadField };
 
@@ -73,8 +88,12 @@ void serialize(const CalibrationRecord& rec, std::uint8_t (&out)[kCalibrationByt
 void seal(CalibrationRecord& rec) noexcept;
 /// Range checks only (no CRC).
 [[nodiscard]] CalCheck check_ranges(const PotCalibration& p) noexcept;
-[[nodiscard]] CalCheck check_ranges(const InductiveCalibration& c) noexcept;
-/// Magic, version, CRC, then range checks.
+/// Range checks of an inductive block; the offending field is named `drawbar.<field>` or
+/// `hitch.<field>` after `which`.
+[[nodiscard]] CalCheck check_ranges(const InductiveCalibration& c, InductiveSensor which) noexcept;
+/// Magic, version, CRC, then range checks: pot, drawbar, `hitch.fitted` (0 or 1), hitch. The
+/// hitch block is range-checked also when no sensor is fitted (its defaults are valid), so a
+/// sealed record never carries an out-of-range block that a later `hitch_fitted = 1` would arm.
 [[nodiscard]] CalCheck validate(const CalibrationRecord& rec) noexcept;
 [[nodiscard]] const char* to_string(CalStatus s) noexcept;
 
