@@ -20,6 +20,7 @@ class LinuxBoard {
  public:
   static constexpr std::uint8_t kPotChannel = 0U;
   static constexpr std::uint8_t kDrawbarChannel = 1U;
+  static constexpr std::uint8_t kHitchChannel = 2U;  ///< attached only when calibration.hitch_fitted
 
   struct InitReport {
     linux_config::LoadResult config{};
@@ -27,10 +28,13 @@ class LinuxBoard {
     linux_uart::UartOpenResult uart{};
     int adc_pot_errno = -1;
     int adc_drawbar_errno = -1;
+    bool hitch_fitted = false;
+    int adc_hitch_errno = -1;  ///< 0 also when no hitch sensor is fitted (nothing to open)
     linux_rt::RtStatus rt{};
     /// Configuration valid and every device open (real time is best effort, not required).
     [[nodiscard]] bool ok() const noexcept {
-      return config.ok() && can.ok && uart.ok && adc_pot_errno == 0 && adc_drawbar_errno == 0;
+      return config.ok() && can.ok && uart.ok && adc_pot_errno == 0 && adc_drawbar_errno == 0 &&
+             adc_hitch_errno == 0;
     }
   };
 

@@ -28,19 +28,31 @@ fx::Q16_16 scaled(fx::Q16_16 u, const can::ActuatorConfig& c) noexcept {
 PlcIo::PlcIo(const drivers::config::BoardConfig& bc, drivers::hal::Uart& gnss_uart) noexcept
     : bc_(bc), gnss_(gnss_uart, gnss_config(bc)), node_(bc.can) {}
 
-bool PlcIo::configure() noexcept { return pot_.configure(bc_.calibration.pot) && drawbar_.configure(bc_.calibration.drawbar); }
+bool PlcIo::configure() noexcept {
+  hitch_.unconfigure();
+  if (!pot_.configure(bc_.calibration.pot) || !drawbar_.configure(bc_.calibration.drawbar)) {
+    return false;
+  }
+  return bc_.calibration.hitch_fitted == 0U || hitch_.configure(bc_.calibration.hitch);
+}
 
 void PlcIo::cycle(std::uint64_t now_us, drivers::hal::CanBus& bus, drivers::hal::Adc& adc, fw::App& app) noexcept {
   node_.poll(bus, now_us);
   gnss_.poll(now_us);
   const drivers::gnss::GnssSample fix = gnss_.latest(now_us);
   const drivers::gnss::GnssSample no_trailer{};  // one receiver on this board
-  fw::SensorInputs in{};
+  fw::SensorInputs& in = in_;
+  in = fw::SensorInputs{};
   in.gnss = fw::to_fw_gnss(fix, no_trailer);
   in.gnss.trailer_valid = false;
   const drivers::sensors::AngleSample dt = pot_.sample(adc, kPotChannel);
   const drivers::sensors::AngleSample di = drawbar_.sample(adc, kDrawbarChannel, out_.autonomous);
-  in.steer = fw::to_fw_steering(dt, di, drivers::sensors::AngleSample{}, now_us);  // no beta sensor
+  // The hitch sensor: sampled like the field-run adapter does (stuck detection off: nothing
+  // drives the hitch). Without one, beta is "no sensor" (invalid) and its channel is not read.
+  const bool hitch_fitted = bc_.calibration.hitch_fitted == 1U;
+  const drivers::sensors::AngleSample db =
+      hitch_fitted ? hitch_.sample(adc, kHitchChannel, false) : drivers::sensors::AngleSample{};
+  in.steer = fw::to_fw_steering(dt, di, db, now_us);
   in.speed.t_us = fix.sample_time_us;
   in.speed.speed_valid = fix.valid && fix.fix.velocity_valid;
   in.speed.v_mps = fix.fix.speed_mps;
@@ -54,6 +66,7 @@ void PlcIo::cycle(std::uint64_t now_us, drivers::hal::CanBus& bus, drivers::hal:
   in.op.stop = node_.bus_off();
   in.raw.steer_pot_counts = static_cast<std::uint16_t>(dt.counts);
   in.raw.joint_counts = static_cast<std::uint16_t>(di.counts);
+  in.raw.hitch_counts = static_cast<std::uint16_t>(db.counts);
   app.tick(now_us, in, out_);
 
   const bool drive = out_.autonomous && !out_.safe_stop;

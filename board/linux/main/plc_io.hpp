@@ -18,12 +18,14 @@ namespace tt::board::plc {
 
 inline constexpr std::uint8_t kPotChannel = 0U;      ///< as LinuxBoard::kPotChannel
 inline constexpr std::uint8_t kDrawbarChannel = 1U;  ///< as LinuxBoard::kDrawbarChannel
+inline constexpr std::uint8_t kHitchChannel = 2U;    ///< as LinuxBoard::kHitchChannel (only if fitted)
 
 class PlcIo {
  public:
   /// `bc` and `gnss_uart` must outlive the object.
   PlcIo(const drivers::config::BoardConfig& bc, drivers::hal::Uart& gnss_uart) noexcept;
-  /// Load the sensor calibrations; false if one is rejected.
+  /// Load the sensor calibrations (the hitch sensor's only when `calibration.hitch_fitted`);
+  /// false if one is rejected.
   [[nodiscard]] bool configure() noexcept;
   /// One 100 Hz tick.
   void cycle(std::uint64_t now_us, drivers::hal::CanBus& bus, drivers::hal::Adc& adc, fw::App& app) noexcept;
@@ -32,6 +34,10 @@ class PlcIo {
 
   [[nodiscard]] const drivers::can::CanNode& node() const noexcept { return node_; }
   [[nodiscard]] const fw::ActuatorOutputs& outputs() const noexcept { return out_; }
+  /// The inputs handed to App::tick() in the last cycle (diagnostics and tests).
+  [[nodiscard]] const fw::SensorInputs& inputs() const noexcept { return in_; }
+  /// The hitch-angle sensor (NotCalibrated, never sampled, when none is fitted).
+  [[nodiscard]] const drivers::sensors::DrawbarAngleSensor& hitch() const noexcept { return hitch_; }
 
  private:
   const drivers::config::BoardConfig& bc_;
@@ -39,6 +45,8 @@ class PlcIo {
   drivers::can::CanNode node_;
   drivers::sensors::SteeringPotentiometer pot_{};
   drivers::sensors::DrawbarAngleSensor drawbar_{};
+  drivers::sensors::DrawbarAngleSensor hitch_{};  ///< beta (tractor-to-drawbar at RJ1)
+  fw::SensorInputs in_{};
   fw::ActuatorOutputs out_{};
 };
 

@@ -13,7 +13,10 @@
 // I/O mapping of this board (docs/pil.md "Linux PLC"):
 //   GNSS UART            -> tractor antenna fix (one receiver: the trailer antenna is not
 //                           available, GnssSample::trailer_valid = false) and speed over ground
-//   ADC pot (channel 0)  -> delta_t; ADC drawbar (channel 1) -> delta_i; beta: no sensor (invalid)
+//   ADC pot (channel 0)  -> delta_t; ADC drawbar (channel 1) -> delta_i
+//   ADC hitch (channel 2, adc.hitch_path) -> beta, only when calibration hitch.fitted = 1
+//                           (DrawbarAngleSensor from the record's hitch block, stuck detection
+//                           off); not fitted: the channel is not opened, beta invalid
 //   pedal position       -> no sensor on this board (invalid: the speed loop stays released)
 //   ISOBUS steering valve-> engage handshake and the operator's consent: the firmware requests
 //                           engagement while ready(); the operator's engage is the valve's

@@ -138,7 +138,8 @@ int main(int argc, char** argv) {
     if (r.can.ok) {
       dump_can(g_board.can(), seconds);
     }
-    for (std::uint8_t ch = 0U; ch < 2U; ++ch) {
+    const std::uint8_t channels = r.hitch_fitted ? 3U : 2U;  // pot, drawbar[, hitch]
+    for (std::uint8_t ch = 0U; ch < channels; ++ch) {
       const hal::AdcReading a = g_board.adc().read(ch);
       std::printf("adc %u: %u counts (status %u)\n", static_cast<unsigned>(ch), static_cast<unsigned>(a.counts),
                   static_cast<unsigned>(a.status));

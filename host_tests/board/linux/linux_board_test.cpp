@@ -8,26 +8,15 @@
 
 #include <cerrno>
 #include <cstdio>
-#include <fstream>
-#include <sstream>
 #include <string>
 
+#include "config_text.hpp"
 #include "linux_board.hpp"
 
 namespace {
 
-std::string example() {
-  std::ifstream f(TT_EXAMPLE_CONFIG);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
-std::string replace_line(std::string text, const std::string& key, const std::string& line) {
-  const std::size_t at = text.find("\n" + key);
-  const std::size_t end = text.find('\n', at + 1U);
-  return text.replace(at + 1U, end - at - 1U, line);
-}
+std::string example() { return tt::test::read_text(TT_EXAMPLE_CONFIG); }
+using tt::test::replace_line;
 
 std::string write_temp(const std::string& content, const char* tmpl) {
   std::string p = tmpl;
@@ -38,6 +27,29 @@ std::string write_temp(const std::string& content, const char* tmpl) {
 }
 
 tt::board::LinuxBoard g_board;
+
+/// The shipped text with the hitch sensor fitted or not and its channel at `hitch_path`,
+/// resealed; real time left ordinary for the test process.
+std::string hitch_config(const std::string& hitch_path, bool fitted) {
+  std::string t = tt::test::with_hitch_fitted(example());
+  t = replace_line(t, "hitch.fitted", fitted ? "hitch.fitted = 1" : "hitch.fitted = 0");
+  t = replace_line(t, "adc.hitch_path", "adc.hitch_path = " + hitch_path);
+  t = replace_line(t, "rt.priority", "rt.priority = 0");
+  t = replace_line(t, "rt.lock_memory", "rt.lock_memory = false");
+  return tt::test::resealed(t);
+}
+
+std::string report_of(const tt::board::LinuxBoard::InitReport& r, const std::string& cfg) {
+  char rep_path[] = "/tmp/tt_rep_XXXXXX";
+  const int out = mkstemp(rep_path);
+  tt::board::LinuxBoard::print(r, cfg.c_str(), out);
+  lseek(out, 0, SEEK_SET);
+  char rep[2048] = {};
+  static_cast<void>(read(out, rep, sizeof rep - 1U));
+  close(out);
+  unlink(rep_path);
+  return std::string(rep);
+}
 
 }  // namespace
 
@@ -92,19 +104,42 @@ TEST(LinuxBoard, OpensDevicesAndReportsEachFailure) {
   EXPECT_TRUE(t.ok);
   EXPECT_EQ(g_board.tick().period_us(), 10000U);
   // The report names every device.
-  char rep_path[] = "/tmp/tt_rep_XXXXXX";
-  const int out = mkstemp(rep_path);
-  tt::board::LinuxBoard::print(r, cfg.c_str(), out);
-  lseek(out, 0, SEEK_SET);
-  char rep[2048] = {};
-  static_cast<void>(read(out, rep, sizeof rep - 1U));
-  const std::string s(rep);
+  const std::string s = report_of(r, cfg);
   EXPECT_NE(s.find("can: FAILED"), std::string::npos) << s;
   EXPECT_NE(s.find("gnss uart: open"), std::string::npos) << s;
   EXPECT_NE(s.find("drawbar: No such file"), std::string::npos) << s;
-  close(out);
-  unlink(rep_path);
+  EXPECT_NE(s.find("hitch: not fitted"), std::string::npos) << s;
   unlink(cfg.c_str());
   unlink(pot.c_str());
   close(master);
+}
+
+TEST(LinuxBoard, HitchChannelOpenedOnlyWhenFitted) {
+  const std::string raw = write_temp("2252\n", "/tmp/tt_hitch_XXXXXX");
+  // Fitted: the channel is opened and read through the board's ADC.
+  const std::string fitted = write_temp(hitch_config(raw, true), "/tmp/tt_board_XXXXXX");
+  const tt::board::LinuxBoard::InitReport r = g_board.init(fitted.c_str());
+  ASSERT_TRUE(r.config.ok());
+  EXPECT_TRUE(r.hitch_fitted);
+  EXPECT_EQ(r.adc_hitch_errno, 0);
+  EXPECT_EQ(g_board.adc().read(tt::board::LinuxBoard::kHitchChannel).counts, 2252U);
+  EXPECT_NE(report_of(r, fitted).find("hitch: ok"), std::string::npos) << report_of(r, fitted);
+  // Fitted but the file is missing: a reported device failure (the board does not start).
+  const std::string missing = write_temp(hitch_config("/nonexistent/in_voltage2_raw", true), "/tmp/tt_board_XXXXXX");
+  const tt::board::LinuxBoard::InitReport m = g_board.init(missing.c_str());
+  ASSERT_TRUE(m.config.ok());
+  EXPECT_EQ(m.adc_hitch_errno, ENOENT);
+  EXPECT_FALSE(m.ok());
+  EXPECT_NE(report_of(m, missing).find("hitch: No such file"), std::string::npos) << report_of(m, missing);
+  // Not fitted: the (missing) path is never opened and is no failure.
+  const std::string unfitted = write_temp(hitch_config("/nonexistent/in_voltage2_raw", false), "/tmp/tt_board_XXXXXX");
+  const tt::board::LinuxBoard::InitReport u = g_board.init(unfitted.c_str());
+  ASSERT_TRUE(u.config.ok());
+  EXPECT_FALSE(u.hitch_fitted);
+  EXPECT_EQ(u.adc_hitch_errno, 0);
+  EXPECT_NE(report_of(u, unfitted).find("hitch: not fitted"), std::string::npos) << report_of(u, unfitted);
+  unlink(fitted.c_str());
+  unlink(missing.c_str());
+  unlink(unfitted.c_str());
+  unlink(raw.c_str());
 }

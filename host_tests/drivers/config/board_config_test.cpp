@@ -3,30 +3,20 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
-#include <fstream>
-#include <sstream>
 #include <string>
+
+#include "config_text.hpp"
 
 namespace c = tt::drivers::config;
 using tt::fx::Q16_16;
 
 namespace {
 
-std::string example() {
-  std::ifstream f(TT_EXAMPLE_CONFIG);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+std::string example() { return tt::test::read_text(TT_EXAMPLE_CONFIG); }
 
 /// Replace the value of `key` in the example (the whole line).
-std::string with(std::string text, const std::string& key, const std::string& line) {
-  const std::size_t at = text.find("\n" + key);
-  if (at == std::string::npos) {
-    return text + "\n" + line + "\n";
-  }
-  const std::size_t end = text.find('\n', at + 1U);
-  return text.replace(at + 1U, end - at - 1U, line);
+std::string with(const std::string& text, const std::string& key, const std::string& line) {
+  return tt::test::replace_line(text, key, line);
 }
 
 c::ConfigResult parse(const std::string& s, c::BoardConfig& cfg) { return c::parse_board_config(s.data(), s.size(), cfg); }
@@ -177,16 +167,7 @@ TEST(BoardConfig, GarbageInputIsBounded) {
   EXPECT_EQ(c::parse_board_config(nullptr, 0U, cfg).error_count, 1U);
 }
 
-namespace {
-/// `t` with its calibration.crc32 line replaced by the CRC of what `t` parses to.
-std::string resealed(const std::string& t) {
-  static c::BoardConfig tmp;
-  static_cast<void>(parse(t, tmp));
-  char line[64];
-  std::snprintf(line, sizeof line, "calibration.crc32 = 0x%08X", c::calibration_crc(tmp));
-  return with(t, "calibration.crc32", line);
-}
-}  // namespace
+using tt::test::resealed;
 
 TEST(BoardConfig, HitchNotFittedParsesWithoutHitchKeys) {
   static c::BoardConfig cfg;
