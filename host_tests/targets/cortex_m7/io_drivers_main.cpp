@@ -91,6 +91,24 @@ extern "C" int tt_image_main() {
   failures += check(a.valid && a.angle_deg.raw == 400 * 1638, "pot valid, bit-exact");
   failures += check(pot.update(hal::AdcReading{5U, hal::AdcStatus::Ok}).fault == s::SensorFault::OpenCircuit,
                     "pot open circuit");
+  // Record v2: the hitch-angle sensor, configured only when fitted.
+  s::DrawbarAngleSensor hitch;
+  failures += check(s::configure_sensors(rec, pot, bar, hitch).ok() && !hitch.calibrated(), "hitch not fitted");
+  rec.hitch_fitted = 1U;
+  failures += check(s::validate(rec).status == s::CalStatus::BadCrc, "hitch_fitted is under the CRC");
+  s::seal(rec);
+  failures += check(s::configure_sensors(rec, pot, bar, hitch).ok() && hitch.calibrated(), "hitch fitted");
+  s::AngleSample b{};
+  for (int i = 0; i < 4; ++i) {
+    b = hitch.update(hal::AdcReading{2148U, hal::AdcStatus::Ok}, false);
+  }
+  // 100 counts * 0.03 deg (gain rounded to Q16.16: 1966/65536) = 196600 raw
+  failures += check(b.valid && b.angle_deg.raw == 100 * 1966, "hitch valid, bit-exact");
+  rec.version = 1U;
+  s::seal(rec);
+  failures += check(s::configure_sensors(rec, pot, bar, hitch).status == s::CalStatus::BadVersion && !hitch.calibrated(),
+                    "v1 record rejected");
+  rec.version = s::CalibrationRecord::kVersion;
   rec.pot.offset_counts = 2000;
   failures += check(s::configure_sensors(rec, pot, bar).status == s::CalStatus::BadCrc, "calibration CRC-bad rejected");
 
