@@ -201,5 +201,83 @@ TEST(Nmea, MalformedFieldsOfEverySentenceType) {
   EXPECT_EQ(field_errors, sizeof bad / sizeof bad[0]);
 }
 
+// The remaining range checks and optional fields, one sentence each, with what must come out.
+TEST(Nmea, RangeEdgesOptionalFieldsAndModeLetters) {
+  Message m;
+  // The pole itself is a position; a minute past it is not.
+  ASSERT_EQ(dec(with_cs("GPGGA,120000.00,9000.000,N,01131.000,E,4,08,0.9,545.4,M,46.9,M,,"), m), DecodeStatus::kOk);
+  EXPECT_EQ(m.fix.lat_deg, 90.0);
+  EXPECT_EQ(dec(with_cs("GPGGA,120000.00,9000.001,N,01131.000,E,4,08,0.9,545.4,M,46.9,M,,"), m),
+            DecodeStatus::kFieldError);
+  EXPECT_EQ(dec(with_cs("GPGGA,120000.00,4807.038,N,18000.500,E,4,08,0.9,545.4,M,46.9,M,,"), m),
+            DecodeStatus::kFieldError);
+  // Signed heights: an explicit '+' is a sign, below -1000 m or a geoid separation beyond 200 m is not a height.
+  ASSERT_EQ(dec(with_cs("GPGGA,120000.00,4807.038,N,01131.000,E,4,08,0.9,+545.4,M,-46.9,M,,"), m), DecodeStatus::kOk);
+  EXPECT_DOUBLE_EQ(m.fix.height_msl_m, 545.4);
+  EXPECT_NEAR(m.fix.height_m, 498.5, 1e-9);
+  EXPECT_EQ(dec(with_cs("GPGGA,120000.00,4807.038,N,01131.000,E,4,08,0.9,-1000.5,M,46.9,M,,"), m),
+            DecodeStatus::kFieldError);
+  EXPECT_EQ(dec(with_cs("GPGGA,120000.00,4807.038,N,01131.000,E,4,08,0.9,545.4,M,-200.5,M,,"), m),
+            DecodeStatus::kFieldError);
+  EXPECT_EQ(dec(with_cs("GPGGA,120000.00,4807.038,N,01131.000,E,4,08,0.9,545.4,F,46.9,M,,"), m),
+            DecodeStatus::kFieldError)
+      << "altitude in feet";
+  // A fix without its time is no fix.
+  EXPECT_EQ(dec(with_cs("GPGGA,,4807.038,N,01131.000,E,4,08,0.9,545.4,M,46.9,M,,"), m), DecodeStatus::kFieldError);
+  EXPECT_EQ(dec(with_cs("GPRMC,,A,4807.038,N,01131.000,E,0.0,,010125,,,A"), m), DecodeStatus::kFieldError);
+  // ... but a void RMC without time is a valid "no fix" report.
+  ASSERT_EQ(dec(with_cs("GPRMC,,V,,,,,,,,,,N"), m), DecodeStatus::kOk);
+  EXPECT_FALSE(m.fix.position_valid);
+  EXPECT_FALSE(m.fix.time.utc_valid);
+  // Dates: two-digit years 80..99 are 1980..1999; month 0 is not a date.
+  ASSERT_EQ(dec(with_cs("GPRMC,120000.00,A,4807.038,N,01131.000,E,0.0,,010185,,,A"), m), DecodeStatus::kOk);
+  EXPECT_EQ(m.fix.time.year, 1985U);
+  ASSERT_EQ(dec(with_cs("GPRMC,120000.00,A,4807.038,N,01131.000,E,0.0,,010179,,,A"), m), DecodeStatus::kOk);
+  EXPECT_EQ(m.fix.time.year, 2079U);
+  EXPECT_EQ(dec(with_cs("GPRMC,120000.00,A,4807.038,N,01131.000,E,0.0,,010025,,,A"), m), DecodeStatus::kFieldError);
+  // Every RMC mode letter, and two that are not.
+  const struct {
+    const char* mode;
+    FixQuality q;
+  } modes[] = {{"A", FixQuality::kSingle},   {"P", FixQuality::kSingle}, {"D", FixQuality::kDgnss},
+               {"R", FixQuality::kRtkFixed}, {"F", FixQuality::kRtkFloat}, {"E", FixQuality::kNone},
+               {"M", FixQuality::kNone},     {"S", FixQuality::kNone},     {"N", FixQuality::kNone}};
+  for (const auto& c : modes) {
+    const std::string s = std::string("GPRMC,120000.00,A,4807.038,N,01131.000,E,0.0,,010125,,,") + c.mode;
+    ASSERT_EQ(dec(with_cs(s), m), DecodeStatus::kOk) << c.mode;
+    EXPECT_EQ(m.fix.quality, c.q) << c.mode;
+    EXPECT_EQ(m.fix.position_valid, c.q != FixQuality::kNone) << c.mode;
+  }
+  EXPECT_EQ(dec(with_cs("GPRMC,120000.00,A,4807.038,N,01131.000,E,0.0,,010125,,,X"), m), DecodeStatus::kFieldError);
+  EXPECT_EQ(dec(with_cs("GPRMC,120000.00,A,4807.038,N,01131.000,E,0.0,,010125,,,AD"), m), DecodeStatus::kFieldError);
+  // VTG: knots need their unit; a speed in mode N is no velocity.
+  EXPECT_EQ(dec(with_cs("GPVTG,54.7,T,,M,5.5,X,,,A"), m), DecodeStatus::kFieldError);
+  ASSERT_EQ(dec(with_cs("GPVTG,54.7,T,,M,5.5,N,,,A"), m), DecodeStatus::kOk);
+  EXPECT_TRUE(m.fix.velocity_valid);
+  EXPECT_NEAR(static_cast<double>(m.fix.speed_mps), 5.5 * 1852.0 / 3600.0, 1e-5);
+  ASSERT_EQ(dec(with_cs("GPVTG,54.7,T,,M,5.5,N,10.2,K,N"), m), DecodeStatus::kOk);
+  EXPECT_FALSE(m.fix.velocity_valid);
+  // GST without a time: the estimate is kept but carries no epoch.
+  ASSERT_EQ(dec(with_cs("GPGST,,0.006,0.023,0.020,273.6,0.023,0.020,0.031"), m), DecodeStatus::kOk);
+  EXPECT_FALSE(m.fix.time.utc_valid);
+}
+
+TEST(Nmea, FramingRejectsOverlongSentencesMissingDollarAndControlCharacters) {
+  Message m;
+  std::string longer = "GPGGA,120000.00,4807.038,N,01131.000,E,4,08,0.9,545.4,M,46.9,M,,";
+  while (longer.size() < 130U) {
+    longer += '0';
+  }
+  EXPECT_EQ(dec(with_cs(longer), m), DecodeStatus::kChecksum) << "longer than kNmeaMaxSentence";
+  std::string no_dollar = with_cs("GPHDT,12.5,T");
+  no_dollar[0] = '!';
+  EXPECT_EQ(dec(no_dollar, m), DecodeStatus::kChecksum);
+  for (const char c : {'\x1f', '\x7f', '$'}) {
+    std::string body = "GPHDT,12.5,T";
+    body[6] = c;
+    EXPECT_EQ(dec(with_cs(body), m), DecodeStatus::kFieldError) << int(c);
+  }
+}
+
 }  // namespace
 }  // namespace tt::drivers::gnss
