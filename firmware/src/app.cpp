@@ -204,7 +204,9 @@ void App::task_sense(App& a, std::uint64_t now_us) noexcept {
     f |= kFaultJointSensor;
     ++a.tel_.sensor_faults.joint;
   }
-  if (!(st.beta_valid && st_fresh && finite(st.beta_rad) && abs_r(st.beta_rad) <= L.beta_abs_max_rad)) {
+  if (!L.beta_sensor_fitted) {
+    st.beta_valid = false;  // no sensor: whatever the input holds is not a measurement
+  } else if (!(st.beta_valid && st_fresh && finite(st.beta_rad) && abs_r(st.beta_rad) <= L.beta_abs_max_rad)) {
     st.beta_valid = false;
     f |= kFaultHitchSensor;
     ++a.tel_.sensor_faults.hitch;

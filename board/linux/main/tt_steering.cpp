@@ -114,6 +114,8 @@ int main(int argc, char** argv) {
     return 3;
   }
   fw::AppConfig cfg = fw::default_config();
+  // Without a hitch-angle sensor beta is estimated, not measured, and its absence is no fault.
+  cfg.sensors.beta_sensor_fitted = g_board.config().calibration.hitch_fitted == 1U;
   const auto pr = tt::board::path_file::load_path_file(&g_board.config().path_file[0], cfg.path);
   if (pr.status != tt::board::path_file::PathFileStatus::kOk) {
     static_cast<void>(std::fprintf(stderr, "tt_steering: path file %s: %s (line %zu, %s)\n",  // MISRA-DEV DEV-30.0.1-01

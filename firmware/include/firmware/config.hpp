@@ -20,6 +20,10 @@ struct SensorLimits {
   Real delta_t_abs_max_rad = 0.70F;   ///< 40 deg: bound 35 deg plus margin
   Real delta_i_abs_max_rad = 0.52F;   ///< 30 deg: bound 25 deg plus margin
   Real beta_abs_max_rad = 1.40F;      ///< 80 deg
+  /// A hitch-angle (beta) sensor is fitted. When it is not (the paper's set-up: beta is estimated
+  /// from the two antennas), beta is never taken as a measurement and its absence is no fault;
+  /// when it is, an invalid, stale or out-of-range beta is a hitch-sensor fault.
+  bool beta_sensor_fitted = true;
   Real v_min_mps = -1.0F;
   Real v_max_mps = 5.0F;
   Real pos_abs_max_m = 5000.0F;       ///< local frame extent

@@ -339,6 +339,32 @@ TEST(App, RejectsEachOutOfRangeValue) {
   EXPECT_STREQ(tt::fw::to_string(tt::fw::InitStatus::kNoSolvers), "no_solvers");
 }
 
+// A board without a hitch-angle sensor (beta estimated from the two antennas) must be able to
+// run: an absent beta is then no fault and is never used as a measurement; with the sensor
+// fitted, the same input is a counted hitch-sensor fault.
+TEST(App, AMissingBetaIsAFaultOnlyWhenTheHitchSensorIsFitted) {
+  for (const bool fitted : {true, false}) {
+    Rig r;
+    tt::fw::AppConfig cfg = tt::fw::default_config();
+    cfg.sensors.beta_sensor_fitted = fitted;
+    ASSERT_EQ(r.init(cfg), tt::fw::InitStatus::kOk);
+    run_at(r, 5, 0.0F, 0.0F);
+    const auto h0 = g_app.telemetry().sensor_faults.hitch;
+    for (int i = 0; i < 20; ++i) {
+      r.in = healthy_inputs(r.now);
+      r.in.steer.beta_valid = false;
+      r.in.steer.beta_rad = std::numeric_limits<float>::quiet_NaN();
+      ManualClock::ticks() += 50U;
+      g_app.tick(r.now, r.in, r.out);
+      r.now += 10000U;
+    }
+    const auto& t = g_app.telemetry();
+    EXPECT_EQ(t.sensor_faults.hitch - h0, fitted ? 20U : 0U) << fitted;
+    EXPECT_EQ((t.faults_active & tt::fw::kFaultHitchSensor) != 0U, fitted) << fitted;
+    EXPECT_EQ(t.non_finite_replaced, 0U) << "the NaN never reached a computation";
+  }
+}
+
 TEST(App, SensorSamplesOutOfRangeOrStaleAreCountedFaults) {
   Rig r;
   ASSERT_EQ(r.init(), tt::fw::InitStatus::kOk);
