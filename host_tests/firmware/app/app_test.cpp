@@ -52,7 +52,7 @@ TEST(App, InitWithBuiltinSolvers) {
   EXPECT_EQ(g_app.init(bad, ManualClock::clock()), tt::fw::InitStatus::kBadConfig);
   // The hitch chain's geometry (joint feed-forward, docs/ctl.md section 8) and the speed
   // set-point are checked too.
-  for (int k = 0; k < 4; ++k) {
+  for (int k = 0; k < 6; ++k) {
     tt::fw::AppConfig g = tt::fw::default_config();
     if (k == 0) {
       g.vehicle.drawbar_m = 0.0F;
@@ -60,6 +60,10 @@ TEST(App, InitWithBuiltinSolvers) {
       g.vehicle.hitch_offset_m = std::numeric_limits<float>::quiet_NaN();
     } else if (k == 2) {
       g.vehicle.hitch_offset_m = -0.1F;
+    } else if (k == 3) {
+      g.vehicle.hitch_offset_m = 10.0F;  // 10 m from the rear axle to the hitch: not a tractor
+    } else if (k == 4) {
+      g.vehicle.drawbar_m = 10.0F;
     } else {
       g.guidance.cruise_speed_mps = -1.0F;
     }
@@ -362,6 +366,77 @@ TEST(App, AMissingBetaIsAFaultOnlyWhenTheHitchSensorIsFitted) {
     EXPECT_EQ(t.sensor_faults.hitch - h0, fitted ? 20U : 0U) << fitted;
     EXPECT_EQ((t.faults_active & tt::fw::kFaultHitchSensor) != 0U, fitted) << fitted;
     EXPECT_EQ(t.non_finite_replaced, 0U) << "the NaN never reached a computation";
+  }
+}
+
+// Every operand of the plausibility checks on its own: a non-finite or out-of-range value in any
+// one field is a counted fault, and a position the receiver did not claim valid is not checked.
+TEST(App, EachPlausibilityOperandAloneIsAFault) {
+  Rig r;
+  ASSERT_EQ(r.init(), tt::fw::InitStatus::kOk);
+  run_at(r, 5, 0.0F, 0.0F);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const auto f0 = g_app.telemetry().sensor_faults;
+  struct SensorCase {
+    void (*m)(tt::fw::SensorInputs&);
+    int steer, joint, hitch, speed;
+  };
+  const SensorCase sensor_cases[] = {
+      {[](tt::fw::SensorInputs& in) { in.steer.delta_i_rad = std::numeric_limits<float>::quiet_NaN(); }, 0, 1, 0, 0},
+      {[](tt::fw::SensorInputs& in) { in.steer.beta_rad = std::numeric_limits<float>::infinity(); }, 0, 0, 1, 0},
+      {[](tt::fw::SensorInputs& in) { in.speed.v_mps = std::numeric_limits<float>::quiet_NaN(); }, 0, 0, 0, 1},
+      {[](tt::fw::SensorInputs& in) { in.speed.pedal_pos = -0.1F; }, 0, 0, 0, 1},
+      {[](tt::fw::SensorInputs& in) { in.speed.speed_valid = false; }, 0, 0, 0, 1},
+  };
+  int steer = 0;
+  int joint = 0;
+  int hitch = 0;
+  int speed = 0;
+  for (const SensorCase& c : sensor_cases) {
+    r.in = healthy_inputs(r.now);
+    c.m(r.in);
+    ManualClock::ticks() += 50U;
+    g_app.tick(r.now, r.in, r.out);
+    r.now += 10000U;
+    steer += c.steer;
+    joint += c.joint;
+    hitch += c.hitch;
+    speed += c.speed;
+    const auto& f = g_app.telemetry().sensor_faults;
+    EXPECT_EQ(f.steer - f0.steer, static_cast<std::uint32_t>(steer));
+    EXPECT_EQ(f.joint - f0.joint, static_cast<std::uint32_t>(joint));
+    EXPECT_EQ(f.hitch - f0.hitch, static_cast<std::uint32_t>(hitch));
+    EXPECT_EQ(f.speed - f0.speed, static_cast<std::uint32_t>(speed));
+  }
+  struct GnssCase {
+    float xt, yt, xi, yi;
+    bool trailer_valid;
+    bool counted;
+  };
+  const GnssCase gnss_cases[] = {
+      {0.0F, nan, -2.5F, 0.0F, true, true},      {6000.0F, 0.0F, -2.5F, 0.0F, true, true},
+      {0.0F, -6000.0F, -2.5F, 0.0F, true, true}, {nan, 0.0F, -2.5F, 0.0F, true, true},
+      {0.0F, 0.0F, nan, 0.0F, true, true},       {0.0F, 0.0F, -2.5F, nan, true, true},
+      {0.0F, 0.0F, -2.5F, 6000.0F, true, true},  {0.0F, 0.0F, -6000.0F, 0.0F, true, true},
+      {0.0F, 0.0F, nan, nan, false, false},  // trailer not claimed valid: its fields are not looked at
+  };
+  std::uint32_t seq = 50000U;
+  std::uint32_t counted = 0U;
+  const auto g0 = g_app.telemetry().sensor_faults.gnss;
+  for (const GnssCase& c : gnss_cases) {
+    r.in = healthy_inputs(r.now);
+    r.in.gnss.seq = ++seq;
+    r.in.gnss.t_us = r.now;
+    r.in.gnss.x_t_m = c.xt;
+    r.in.gnss.y_t_m = c.yt;
+    r.in.gnss.x_i_m = c.xi;
+    r.in.gnss.y_i_m = c.yi;
+    r.in.gnss.trailer_valid = c.trailer_valid;
+    ManualClock::ticks() += 50U;
+    g_app.tick(r.now, r.in, r.out);
+    r.now += 10000U;
+    counted += c.counted ? 1U : 0U;
+    EXPECT_EQ(g_app.telemetry().sensor_faults.gnss - g0, counted) << c.xt << " " << c.yt << " " << c.xi << " " << c.yi;
   }
 }
 

@@ -259,6 +259,20 @@ TEST(Supervisor, OverrunsDegradeThenStop) {
   EXPECT_NE(s.sup.latched_faults() & tt::fw::kFaultOverrun, 0U);
 }
 
+TEST(Supervisor, AZeroOverrunDegradeThresholdLeavesOnlyTheStopThreshold) {
+  Sim s;
+  SupervisorConfig c{};
+  c.overrun_degrade = 0U;  // "do not degrade on overruns"; the stop threshold still holds
+  s.sup.configure(c);
+  ASSERT_EQ(s.engage(), Mode::kEngaged);
+  s.in.overruns_in_window = c.overrun_stop - 1U;
+  EXPECT_EQ(s.step(), Mode::kEngaged);
+  EXPECT_EQ(s.sup.active_faults() & tt::fw::kFaultOverrun, 0U);
+  s.in.overruns_in_window = c.overrun_stop;
+  EXPECT_EQ(s.step(), Mode::kSafeStop);
+  EXPECT_NE(s.sup.latched_faults() & tt::fw::kFaultOverrun, 0U);
+}
+
 TEST(Supervisor, DegradedRecoversAfterHoldOrTimesOut) {
   Sim s;
   ASSERT_EQ(s.degrade(), Mode::kDegraded);
