@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 namespace {
 
@@ -283,6 +284,60 @@ TEST(SpeedCascade, PresetAtEngageHoldsTheMeasuredPedal) {
   };
   EXPECT_GT(run(true), 0.98);  // bumpless: the speed stays within 2 %
   EXPECT_LT(run(false), 0.8);  // from a zero set-point: the dip this preset removes
+}
+
+
+// Every field of PidGains is validated on its own: one bad field (NaN, +-inf, out of range)
+// in an otherwise valid set is rejected with the status of its group, and `out` is untouched.
+struct BadField {
+  const char* what;
+  PidGains g;
+  double dt;
+  tt::fw::PidConfigStatus want;
+};
+
+TEST(PidFx, RejectsEachInvalidGainFieldAndLeavesParamsUntouched) {
+  using S = tt::fw::PidConfigStatus;
+  const double inf = std::numeric_limits<double>::infinity();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const PidGains ok{1.0, 1.0, 0.01, -0.8, 0.9, 5.0, 0.1, 0.01};
+  auto with = [&](auto set) {
+    PidGains g = ok;
+    set(g);
+    return g;
+  };
+  const BadField cases[] = {
+      {"kp +inf", with([&](PidGains& g) { g.kp = inf; }), kDt, S::kBadGain},
+      {"kp -inf", with([&](PidGains& g) { g.kp = -inf; }), kDt, S::kBadGain},
+      {"ki nan", with([&](PidGains& g) { g.ki = nan; }), kDt, S::kBadGain},
+      {"ki < 0", with([&](PidGains& g) { g.ki = -0.1; }), kDt, S::kBadGain},
+      {"kd nan", with([&](PidGains& g) { g.kd = nan; }), kDt, S::kBadGain},
+      {"kd < 0", with([&](PidGains& g) { g.kd = -0.01; }), kDt, S::kBadGain},
+      {"dt nan", ok, nan, S::kBadGain},
+      {"dt 0", ok, 0.0, S::kBadGain},
+      {"dt < 0", ok, -0.01, S::kBadGain},
+      {"out_min nan", with([&](PidGains& g) { g.out_min = nan; }), kDt, S::kBadLimits},
+      {"out_max inf", with([&](PidGains& g) { g.out_max = inf; }), kDt, S::kBadLimits},
+      {"out_min == out_max", with([&](PidGains& g) { g.out_min = g.out_max; }), kDt, S::kBadLimits},
+      {"out_min < -1", with([&](PidGains& g) { g.out_min = -1.5; }), kDt, S::kBadLimits},
+      {"out_max > 1", with([&](PidGains& g) { g.out_max = 1.5; }), kDt, S::kBadLimits},
+      {"rate_max nan", with([&](PidGains& g) { g.rate_max = nan; }), kDt, S::kBadLimits},
+      {"rate_max < 0", with([&](PidGains& g) { g.rate_max = -1.0; }), kDt, S::kBadLimits},
+      {"deadband nan", with([&](PidGains& g) { g.deadband = nan; }), kDt, S::kBadLimits},
+      {"deadband < 0", with([&](PidGains& g) { g.deadband = -0.1; }), kDt, S::kBadLimits},
+      {"deadband >= 1", with([&](PidGains& g) { g.deadband = 1.0; }), kDt, S::kBadLimits},
+      {"threshold inf", with([&](PidGains& g) { g.deadband_threshold = inf; }), kDt, S::kBadLimits},
+      {"threshold < 0", with([&](PidGains& g) { g.deadband_threshold = -0.01; }), kDt, S::kBadLimits},
+  };
+  const PidFxParams sentinel = params(PidGains{0.5, 0.0, 0.0, -0.25, 0.25, 0.0, 0.0, 0.0});
+  for (const BadField& c : cases) {
+    PidFxParams p = sentinel;
+    EXPECT_EQ(tt::fw::make_pid_params(c.g, c.dt, p), c.want) << c.what;
+    EXPECT_EQ(p.kp.raw, sentinel.kp.raw) << c.what;
+    EXPECT_EQ(p.out_max.raw, sentinel.out_max.raw) << c.what;
+  }
+  PidFxParams p{};
+  EXPECT_EQ(tt::fw::make_pid_params(ok, kDt, p), S::kOk);  // the base set itself is valid
 }
 
 }  // namespace

@@ -5,10 +5,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 namespace {
 
 using tt::fw::Path;
+using tt::fw::PathMatch;
 using tt::fw::PathSpec;
 using tt::fw::PathTracker;
 using tt::fw::Real;
@@ -183,6 +185,137 @@ TEST(Path, ClosedFlagNeedsAClosedGeometry) {
   ASSERT_EQ(p.build(c), tt::fw::PathStatus::kOk);
   EXPECT_NEAR(p.turn_per_lap(), static_cast<Real>(2.0 * kPi), 1e-4F);
   EXPECT_NEAR(p.at(p.length() + 1.0F).heading_rad, p.at(1.0F).heading_rad + p.turn_per_lap(), 1e-4F);
+}
+
+// Every non-finite or out-of-range number in a spec is refused, and a refused build leaves
+// no usable path behind (valid() false, at() the zero point).
+TEST(Path, RejectsNonFiniteStartAndEachBadSegmentField) {
+  const Real inf = std::numeric_limits<Real>::infinity();
+  const Real nan = std::numeric_limits<Real>::quiet_NaN();
+  Path p;
+  PathSpec ok = tt::fw::make_straight(10.0F);
+  ASSERT_EQ(p.build(ok), tt::fw::PathStatus::kOk);
+  struct Bad {
+    const char* what;
+    PathSpec s;
+  };
+  Bad cases[] = {{"x0 +inf", ok}, {"y0 -inf", ok}, {"heading NaN", ok}, {"length +inf", ok},
+                 {"length 0", ok}, {"length > 10 km", ok}, {"curvature NaN", ok}, {"curvature -inf", ok},
+                 {"radius < 0.5 m, right turn", ok}};
+  cases[0].s.x0_m = inf;
+  cases[1].s.y0_m = -inf;
+  cases[2].s.heading0_rad = nan;
+  cases[3].s.seg[0].length_m = inf;
+  cases[4].s.seg[0].length_m = 0.0F;
+  cases[5].s.seg[0].length_m = 10001.0F;
+  cases[6].s.seg[0].curvature_1pm = nan;
+  cases[7].s.seg[0].curvature_1pm = -inf;
+  cases[8].s.seg[0].curvature_1pm = -2.5F;
+  for (const Bad& c : cases) {
+    ASSERT_EQ(p.build(ok), tt::fw::PathStatus::kOk);
+    EXPECT_EQ(p.build(c.s), tt::fw::PathStatus::kBadSegment) << c.what;
+    EXPECT_FALSE(p.valid()) << c.what;
+    EXPECT_EQ(p.length(), 0.0F) << c.what;
+    const auto pt = p.at(5.0F);
+    EXPECT_EQ(pt.x_m, 0.0F) << c.what;
+    EXPECT_EQ(pt.y_m, 0.0F) << c.what;
+    EXPECT_EQ(pt.segment, 0U) << c.what;
+  }
+}
+
+TEST(Path, LoopEndingAtTheStartWithAnotherHeadingIsNotClosed) {
+  // Straight 5 m, 270 deg left turn on R = 5 m, straight 5 m: back at the origin heading south.
+  PathSpec s{};
+  s.count = 3U;
+  s.seg[0] = tt::fw::SegmentSpec{5.0F, 0.0F};
+  s.seg[1] = tt::fw::SegmentSpec{static_cast<Real>(1.5 * kPi * 5.0), 0.2F};
+  s.seg[2] = tt::fw::SegmentSpec{5.0F, 0.0F};
+  Path p;
+  ASSERT_EQ(p.build(s), tt::fw::PathStatus::kOk);  // open: fine
+  const auto end = p.at(p.length());
+  EXPECT_NEAR(end.x_m, 0.0F, 1e-3F);
+  EXPECT_NEAR(end.y_m, 0.0F, 1e-3F);
+  s.closed = true;
+  EXPECT_EQ(p.build(s), tt::fw::PathStatus::kNotClosed);
+  EXPECT_FALSE(p.valid());
+}
+
+TEST(Path, NaNArcLengthGivesTheStartPoint) {
+  for (bool closed : {false, true}) {
+    PathSpec spec = tt::fw::make_figure8(25.0F, 10.0F);
+    spec.closed = closed;
+    const Path p = build(spec);
+    const auto a = p.at(std::numeric_limits<Real>::quiet_NaN());
+    const auto b = p.at(0.0F);
+    EXPECT_EQ(a.x_m, b.x_m);
+    EXPECT_EQ(a.y_m, b.y_m);
+    EXPECT_EQ(a.heading_rad, b.heading_rad);
+    EXPECT_EQ(a.segment, 0U);
+  }
+}
+
+TEST(PathTracker, InvalidPathGivesTheZeroMatchAndDoesNotAcquire) {
+  Path empty;
+  PathTracker trk;
+  const auto m = trk.update(empty, 3.0F, 4.0F);
+  EXPECT_FALSE(trk.acquired());
+  EXPECT_EQ(m.segment, 0U);
+  EXPECT_EQ(m.s_m, 0.0F);
+  EXPECT_EQ(m.dist_m, 0.0F);
+}
+
+TEST(PathTracker, ReacquiresWhenThePathShrinksBelowItsSegment) {
+  const Path fig8 = build(tt::fw::make_figure8(25.0F, 10.0F));
+  PathTracker trk;
+  const auto on4 = fig8.at(fig8.segment_start_s(4U) + 1.0F);
+  static_cast<void>(trk.update(fig8, on4.x_m, on4.y_m));
+  ASSERT_EQ(trk.segment(), 4U);
+  const Path line = build(tt::fw::make_straight(10.0F));  // one segment only
+  const auto m = trk.update(line, 3.0F, 0.5F);
+  EXPECT_EQ(m.segment, 0U);
+  EXPECT_EQ(trk.segment(), 0U);
+  EXPECT_NEAR(m.s_m, 3.0F, 1e-4F);
+  EXPECT_NEAR(m.xte_m, 0.5F, 1e-4F);
+}
+
+TEST(PathTracker, MovesAtMostFourSegmentsPerUpdate) {
+  PathSpec s{};
+  s.count = 10U;
+  for (std::size_t i = 0U; i < s.count; ++i) {
+    s.seg[i] = tt::fw::SegmentSpec{1.0F, 0.0F};
+  }
+  const Path p = build(s);
+  PathTracker trk;
+  static_cast<void>(trk.update(p, 0.5F, 0.0F));
+  ASSERT_EQ(trk.segment(), 0U);
+  const auto m1 = trk.update(p, 8.5F, 0.0F);  // 8 segments ahead in one step (a jump)
+  EXPECT_EQ(m1.segment, 4U);
+  EXPECT_EQ(trk.segment(), 4U);
+  const auto m2 = trk.update(p, 8.5F, 0.0F);
+  EXPECT_EQ(m2.segment, 8U);
+  EXPECT_NEAR(m2.s_m, 8.5F, 1e-4F);
+}
+
+TEST(PathTracker, ReversingThroughTheSeamOfAClosedPathStepsBackOneLap) {
+  PathSpec spec = tt::fw::make_figure8(25.0F, 10.0F);
+  spec.closed = true;
+  const Path p = build(spec);
+  const Real L = p.length();
+  PathTracker trk;
+  Real s = 0.0F;
+  for (; s <= L + 2.0F; s += 0.2F) {
+    const auto pt = p.at(s);
+    static_cast<void>(trk.update(p, pt.x_m, pt.y_m));
+  }
+  ASSERT_EQ(trk.segment(), 0U);  // on lap 1, segment 0
+  PathMatch m{};
+  for (; s >= L - 2.0F; s -= 0.2F) {  // back over the seam
+    const auto pt = p.at(s);
+    m = trk.update(p, pt.x_m, pt.y_m);
+  }
+  EXPECT_EQ(m.segment, static_cast<std::uint16_t>(p.size() - 1U));
+  EXPECT_NEAR(m.s_m, s + 0.2F, 0.05F);  // lap 0 again: s just below L, not 2 L
+  EXPECT_LT(m.s_m, L);
 }
 
 }  // namespace

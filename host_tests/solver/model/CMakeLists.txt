@@ -1,3 +1,3 @@
 tt_add_gtest(test_solver_model
-  SOURCES model_test.cpp integrator_test.cpp
+  SOURCES model_test.cpp integrator_test.cpp status_test.cpp
   LIBS tt::solver)

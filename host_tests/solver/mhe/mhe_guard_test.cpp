@@ -1,0 +1,287 @@
+// Guards and rejection paths of the estimators (mhe.hpp, ekf.hpp, mhe_types.hpp): invalid slip
+// bounds, calls out of order, iteration caps, measurements that would poison the estimate, and
+// the measurement / input sanitising helpers. Short runs only (a few windows).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <memory>
+
+#include "run_helpers.hpp"
+
+namespace {
+
+using namespace tt::test::mhe_truth;
+using tt::solver::EstimateQuality;
+using tt::solver::Status;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::vector<Sample> short_run(int samples) {
+  Scenario sc;
+  sc.dropouts = 0;
+  sc.samples = samples;
+  return generate(sc);
+}
+
+// ---- Mhe: settings and call order ------------------------------------------------------
+
+TEST(MheGuard, EveryInvalidSlipBoundIsRefusedByPrepareAndFeedback) {
+  struct Bad {
+    const char* what;
+    double lo, hi;
+  };
+  const Bad cases[] = {{"min > max", 1.2, 1.0}, {"min zero", 0.0, 1.5}, {"min negative", -0.1, 1.5},
+                       {"min NaN", kNaN, 1.5},   {"max +inf", 0.25, kInf}};
+  auto m = std::make_unique<sv::Mhe<double>>();
+  for (const Bad& c : cases) {
+    sv::MheSettings<double> s;
+    s.slip_min = c.lo;
+    s.slip_max = c.hi;
+    m->init(s);
+    sv::Estimate<double> e;
+    EXPECT_EQ(m->prepare(), Status::kInfeasible) << c.what;
+    EXPECT_EQ(m->feedback(sv::Measurement<double>::Zero(), sv::kAllValid, sv::Input<double>::Zero(), e),
+              Status::kInfeasible)
+        << c.what;
+    EXPECT_EQ(m->counters().estimates, 0U) << c.what;
+    EXPECT_FALSE(m->running()) << c.what;
+  }
+}
+
+TEST(MheGuard, RefineBeforeTheFirstWindowIsRefused) {
+  auto m = std::make_unique<sv::Mhe<double>>();
+  m->init(sv::MheSettings<double>{});
+  EXPECT_EQ(m->refine(5, 1e-9), Status::kNotInitialised);
+}
+
+TEST(MheGuard, SecondPrepareOfTheSameSampleDoesNothing) {
+  const auto d = short_run(40);
+  auto m = std::make_unique<sv::Mhe<double>>();
+  m->init(sv::MheSettings<double>{});
+  std::size_t k = 0;
+  for (; k < d.size() && !m->running(); ++k) {
+    sv::Estimate<double> e;
+    ASSERT_EQ(m->prepare(), Status::kOk);
+    ASSERT_EQ(m->feedback(d[k].y, d[k].mask, d[k].u_meas, e), Status::kOk);
+  }
+  ASSERT_TRUE(m->running());
+  ASSERT_EQ(m->prepare(), Status::kOk);
+  const std::uint32_t once = m->counters().prepares;
+  EXPECT_EQ(m->prepare(), Status::kOk);
+  EXPECT_EQ(m->counters().prepares, once);  // not linearised twice
+  sv::Estimate<double> e;
+  EXPECT_EQ(m->feedback(d[k].y, d[k].mask, d[k].u_meas, e), Status::kOk);
+  EXPECT_EQ(m->counters().late_prepares, 0U);
+}
+
+TEST(MheGuard, RefineIterationCountIsClampedToZeroAndToTheCap) {
+  const auto d = short_run(40);
+  auto m = std::make_unique<sv::Mhe<double>>();
+  (void)run_mhe<double>(d, sv::MheSettings<double>{}, m.get());
+  ASSERT_TRUE(m->running());
+  EXPECT_EQ(m->refine(-3, 1e-9), Status::kMaxIter);  // a negative cap runs no iteration
+  // A tolerance of 0 is never met: the loop stops at its cap, not at the requested 1000.
+  EXPECT_EQ(m->refine(1000, 0.0), Status::kMaxIter);
+  EXPECT_EQ(m->stats().gn_iterations, 100);  // Mhe::kMaxRefine
+  sv::Estimate<double> e;
+  m->current_estimate(e);
+  EXPECT_TRUE(e.x.allFinite());
+}
+
+TEST(MheGuard, WithoutHitchPseudoMeasurementTheEstimatorStillTracks) {
+  const auto d = short_run(60);
+  sv::MheSettings<double> s;
+  s.sigma_hitch = 0.0;  // disables the articulation identity term
+  const Trace tr = run_mhe<double>(d, s);
+  ASSERT_GE(tr.first_valid, 0);
+  for (std::size_t k = static_cast<std::size_t>(tr.first_valid); k < d.size(); ++k) {
+    EXPECT_EQ(tr.status[k], Status::kOk) << k;
+    EXPECT_LT(std::abs(tr.est[k](mh::kSXt) - d[k].truth(mh::kSXt)), 0.2) << k;
+  }
+}
+
+// ---- Mhe: initialisation from the first window -----------------------------------------
+
+TEST(MheInit, OldestSampleWithoutTrailerFixDelaysTheStartByOneSample) {
+  auto d = short_run(40);
+  const Trace clean = run_mhe<double>(d, sv::MheSettings<double>{});
+  ASSERT_GE(clean.first_valid, 0);
+  d[0].mask[mh::kYXi] = false;
+  d[0].mask[mh::kYYi] = false;
+  const Trace late = run_mhe<double>(d, sv::MheSettings<double>{});
+  EXPECT_EQ(late.first_valid, clean.first_valid + 1);
+}
+
+TEST(MheInit, WithoutSpeedAndHitchMeasurementsTheyStartAtZeroAndPositionsStillFit) {
+  auto d = short_run(40);
+  for (Sample& s : d) {
+    s.mask[mh::kYV] = false;
+    s.mask[mh::kYBeta] = false;
+  }
+  auto m = std::make_unique<sv::Mhe<double>>();
+  const Trace tr = run_mhe<double>(d, sv::MheSettings<double>{}, m.get());
+  ASSERT_GE(tr.first_valid, 0);
+  EXPECT_EQ(m->faults().v_missing, 40U);
+  EXPECT_EQ(m->faults().beta_missing, 40U);
+  const std::size_t last = d.size() - 1U;
+  EXPECT_EQ(tr.status[last], Status::kOk);
+  EXPECT_TRUE(tr.est[last].allFinite());
+  // The speed is observable from the fixes alone.
+  EXPECT_LT(std::abs(tr.est[last](mh::kSV) - d[last].truth(mh::kSV)), 0.3);
+}
+
+// ---- Mhe: a finite but absurd measurement ----------------------------------------------
+
+TEST(MheGuard, AbsurdSpeedMeasurementNeverYieldsANonFiniteEstimate) {
+  auto d = short_run(60);
+  auto m = std::make_unique<sv::Mhe<double>>();
+  m->init(sv::MheSettings<double>{});
+  bool saw_nan_status = false;
+  for (std::size_t k = 0; k < d.size(); ++k) {
+    if (k >= 30U && k < 33U) {
+      d[k].y(mh::kYV) = 1.0e200;  // finite, so the sanitiser lets it through
+    }
+    sv::Estimate<double> e;
+    (void)m->prepare();
+    const Status st = m->feedback(d[k].y, d[k].mask, d[k].u_meas, e);
+    saw_nan_status = saw_nan_status || st == Status::kNaN;
+    if (st == Status::kOk && e.valid()) {
+      EXPECT_TRUE(e.x.allFinite()) << k;
+      EXPECT_TRUE(e.p.allFinite()) << k;
+    }
+    if (st == Status::kNaN) {
+      EXPECT_TRUE(e.x.allFinite()) << k;  // the safe output: prediction or zero, never NaN
+    }
+  }
+  EXPECT_TRUE(saw_nan_status);
+  EXPECT_GT(m->counters().failed_steps, 0U);
+}
+
+// ---- mhe_types helpers -----------------------------------------------------------------
+
+TEST(MheSanitize, AFixWithOneBadCoordinateIsDroppedAsAPair) {
+  sv::MheFaultCounters f;
+  sv::Measurement<double> y;
+  y << 1.0, kNaN, 3.0, 4.0, 0.1, 1.0;
+  const sv::MeasurementValid m = mh::sanitize(y, sv::kAllValid, 1.0e5, f);
+  EXPECT_FALSE(m[mh::kYXt]);
+  EXPECT_FALSE(m[mh::kYYt]);
+  EXPECT_TRUE(m[mh::kYXi]);
+  EXPECT_EQ(f.nonfinite_rejected, 1U);
+  EXPECT_EQ(f.tractor_gps_missing, 1U);
+  EXPECT_EQ(f.trailer_gps_missing, 0U);
+}
+
+TEST(MheSanitize, InputWithOneNonFiniteComponentKeepsTheLastValidPair) {
+  sv::MheFaultCounters f;
+  sv::Input<double> last(0.1, -0.2);
+  mh::sanitize_input(sv::Input<double>(0.3, kNaN), last, f);
+  EXPECT_EQ(last(0), 0.1);
+  EXPECT_EQ(last(1), -0.2);
+  mh::sanitize_input(sv::Input<double>(kInf, 0.0), last, f);
+  EXPECT_EQ(last(0), 0.1);
+  EXPECT_EQ(f.input_rejected, 2U);
+}
+
+TEST(MheTransition, StateJacobianWithoutInputJacobianGivesTheSameStep) {
+  sv::Model<double> model;
+  sv::MheVec<double> s = sv::MheVec<double>::Zero();
+  s(mh::kSV) = 1.0;
+  s(mh::kSMu) = s(mh::kSKappa) = s(mh::kSEta) = 1.0;
+  const sv::Input<double> u(0.1, -0.05);
+  sv::MheVec<double> a, b;
+  sv::MheMat<double> Xa, Xb;
+  Eigen::Matrix<double, mh::kNs, sv::kNu> Bu;
+  mh::transition(model, s, u, 0.2, a, &Xa, &Bu);
+  mh::transition<double>(model, s, u, 0.2, b, &Xb, nullptr);
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(Xa, Xb);
+}
+
+TEST(MheWrap, AnglesFarOutOfRangeAreWrappedIntoHalfOpenInterval) {
+  const double pi = 3.141592653589793;
+  const double in[] = {100.0, -100.0, 1.0e6, 4.0, -4.0, pi, -pi};
+  for (double a : in) {
+    const double w = mh::wrap_pi(a);
+    EXPECT_GT(w, -pi - 1e-12) << a;
+    EXPECT_LE(w, pi + 1e-12) << a;
+    EXPECT_NEAR(std::cos(w), std::cos(a), 1e-6) << a;
+    EXPECT_NEAR(std::sin(w), std::sin(a), 1e-6) << a;
+  }
+  EXPECT_DOUBLE_EQ(mh::wrap_pi(-pi), pi);  // -pi maps to +pi (half-open at the bottom)
+}
+
+TEST(MheWeights, SteeringRateTermWeightIsTheInverseVariance) {
+  sv::MheSettings<double> s;
+  s.sigma_du << 0.1, 0.0;
+  sv::MheWeights<double> w;
+  w.compute(s);
+  EXPECT_NEAR(w.wd2(0), 100.0, 1e-9);
+  EXPECT_EQ(w.wd2(1), 0.0);  // <= 0 disables the term
+}
+
+// ---- TrailerEkf ------------------------------------------------------------------------
+
+/// Settings with no prior, input or measurement variance: every innovation variance is 0.
+sv::MheSettings<double> zero_variance() {
+  sv::MheSettings<double> s;
+  s.sigma_init.setZero();
+  s.sigma_u.setZero();
+  s.sigma_y.setZero();
+  return s;
+}
+
+sv::MheVec<double> at_rest() {
+  sv::MheVec<double> s0 = sv::MheVec<double>::Zero();
+  s0(mh::kSMu) = s0(mh::kSKappa) = s0(mh::kSEta) = 1.0;
+  return s0;
+}
+
+TEST(EkfGuard, CallsBeforeInitAreRefusedAndReportInitialising) {
+  sv::TrailerEkf<double> ekf;
+  EXPECT_EQ(ekf.predict(sv::Input<double>::Zero()), Status::kNotInitialised);
+  EXPECT_EQ(ekf.update(sv::Measurement<double>::Zero(), sv::kAllValid, sv::Input<double>::Zero()),
+            Status::kNotInitialised);
+  sv::Estimate<double> e;
+  ekf.estimate(e);
+  EXPECT_EQ(e.quality, EstimateQuality::kInitialising);
+  ekf.init(sv::MheSettings<double>{}, sv::MheVec<double>::Zero());
+  ekf.estimate(e);
+  EXPECT_EQ(e.quality, EstimateQuality::kNominal);
+}
+
+TEST(EkfGuard, NonFiniteStateIsReportedByPredictAndUpdate) {
+  sv::TrailerEkf<double> ekf;
+  sv::MheVec<double> s0 = at_rest();
+  s0(mh::kSV) = kNaN;
+  ekf.init(sv::MheSettings<double>{}, s0);
+  EXPECT_EQ(ekf.predict(sv::Input<double>::Zero()), Status::kNaN);
+  sv::MeasurementValid none{};
+  EXPECT_EQ(ekf.update(sv::Measurement<double>::Zero(), none, sv::Input<double>::Zero()), Status::kNaN);
+}
+
+TEST(EkfGuard, ZeroInnovationVarianceIsRejectedNotDividedBy) {
+  sv::MheSettings<double> s = zero_variance();
+  s.sigma_hitch = 0.0;  // no pseudo-measurement: the first measurement row divides
+  sv::TrailerEkf<double> ekf;
+  ekf.init(s, at_rest());
+  EXPECT_EQ(ekf.update(sv::Measurement<double>::Zero(), sv::kAllValid, sv::Input<double>::Zero()),
+            Status::kNaN);
+  sv::MeasurementValid none{};
+  EXPECT_EQ(ekf.update(sv::Measurement<double>::Zero(), none, sv::Input<double>::Zero()), Status::kOk);
+}
+
+TEST(EkfGuard, ZeroVarianceHitchPseudoMeasurementIsRejected) {
+  sv::MheSettings<double> s = zero_variance();
+  s.sigma_hitch = 1e-200;  // r2 underflows to 0 and Sigma is 0: the denominator is 0
+  sv::TrailerEkf<double> ekf;
+  ekf.init(s, at_rest());
+  sv::MeasurementValid none{};
+  EXPECT_EQ(ekf.update(sv::Measurement<double>::Zero(), none, sv::Input<double>::Zero()), Status::kNaN);
+  // A NaN measured hitch angle skips the pseudo-measurement instead.
+  EXPECT_EQ(ekf.update(sv::Measurement<double>::Zero(), none, sv::Input<double>(0.0, kNaN)), Status::kOk);
+}
+
+}  // namespace
