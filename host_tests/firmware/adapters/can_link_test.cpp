@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "sim_can.hpp"
 #include "sim_valve.hpp"
 
@@ -23,6 +25,8 @@ struct Rig {
   tt::fw::CanHealth can{};
   bool handback = false;
   std::uint64_t now = 0U;
+  tt::fw::Real delta_ref = 0.1F;   ///< commanded tractor steering angle [rad]
+  tt::fw::Real wheelbase = 2.0F;   ///< [m]
   Rig() { EXPECT_TRUE(bus.attach(valve)); }
   /// n ticks of 10 ms in mode m; returns the number of hand-backs seen.
   int run(int n, Mode m) {
@@ -35,8 +39,8 @@ struct Rig {
       out.autonomous = m == Mode::kEngaged || m == Mode::kDegraded;
       out.steer_valve_i = tt::fx::Q16_16::from_double(0.25);
       tt::fw::SteeringRefMsg ref{};
-      ref.delta_t_ref_rad = 0.1F;
-      link.command(node, out, ref, 2.0F);
+      ref.delta_t_ref_rad = delta_ref;
+      link.command(node, out, ref, wheelbase);
       node.service(bus, now);
       bus.step(now);
       now += 10000U;
@@ -126,6 +130,28 @@ TEST(CanLink, BusOffIsReported) {
   r.bus.set_bus_state(tt::drivers::hal::CanBusState::BusOff, 256U, 0U);
   r.run(2, Mode::kStandby);
   EXPECT_TRUE(r.can.bus_off);
+}
+
+// The curvature sent to the valve is 0 (straight ahead), never NaN or Inf, when the
+// reference or the wheelbase cannot give a finite curvature.
+TEST(CanLink, UnusableReferenceOrWheelbaseCommandsZeroCurvature) {
+  struct Case {
+    const char* what;
+    tt::fw::Real delta, wheelbase;
+  };
+  const Case cases[] = {{"NaN reference", std::numeric_limits<tt::fw::Real>::quiet_NaN(), 2.0F},
+                        {"zero wheelbase", 0.1F, 0.0F},
+                        {"negative wheelbase", 0.1F, -2.0F},
+                        {"wheelbase so small the curvature overflows", 0.1F, 1.0e-38F}};
+  for (const Case& c : cases) {
+    Rig r;
+    r.run(20, Mode::kEngaged);
+    ASSERT_NEAR(r.valve.commanded().to_double(), 50.17, 0.3) << c.what;
+    r.delta_ref = c.delta;
+    r.wheelbase = c.wheelbase;
+    r.run(5, Mode::kEngaged);
+    EXPECT_EQ(r.valve.commanded().to_double(), 0.0) << c.what;
+  }
 }
 
 }  // namespace

@@ -37,6 +37,40 @@ TEST(DriverAdapters, GnssPairBecomesOneFix) {
   EXPECT_FALSE(tt::fw::to_fw_gnss(c, b).tractor_valid);
 }
 
+TEST(DriverAdapters, EveryReceiverQualityMapsAndThePairTakesTheWorse) {
+  using Q = tt::drivers::gnss::FixQuality;
+  using F = tt::fw::FixQuality;
+  struct Map {
+    Q in;
+    F out;
+  };
+  const Map maps[] = {{Q::kNone, F::kNone}, {Q::kSingle, F::kSingle}, {Q::kDgnss, F::kDgps},
+                      {Q::kRtkFloat, F::kRtkFloat}, {Q::kRtkFixed, F::kRtkFixed},
+                      {static_cast<Q>(200U), F::kNone}};  // a corrupted value: no fix
+  const auto best = fix(1U, 1000U, Q::kRtkFixed, 0.0F, 0.0F);
+  for (const Map& m : maps) {
+    const auto q = fix(2U, 1000U, m.in, 0.0F, 0.0F);
+    EXPECT_EQ(tt::fw::to_fw_gnss(q, best).quality, m.out) << static_cast<int>(m.in);  // tractor worse
+    EXPECT_EQ(tt::fw::to_fw_gnss(best, q).quality, m.out) << static_cast<int>(m.in);  // trailer worse
+  }
+}
+
+TEST(DriverAdapters, FixWithoutPositionOrFromAnInvalidSampleIsNotUsable) {
+  using Q = tt::drivers::gnss::FixQuality;
+  const auto a = fix(7U, 1000U, Q::kRtkFixed, 1.5F, -2.0F);
+  auto no_pos = a;
+  no_pos.fix.position_valid = false;
+  const tt::fw::GnssSample g = tt::fw::to_fw_gnss(no_pos, no_pos);
+  EXPECT_FALSE(g.tractor_valid);
+  EXPECT_FALSE(g.trailer_valid);
+  auto invalid = a;
+  invalid.valid = false;
+  const tt::fw::GnssSample h = tt::fw::to_fw_gnss(a, invalid);
+  EXPECT_TRUE(h.tractor_valid);
+  EXPECT_FALSE(h.trailer_valid);
+  EXPECT_EQ(h.quality, tt::fw::FixQuality::kNone);  // the invalid receiver counts as no fix
+}
+
 TEST(DriverAdapters, AngleSamplesKeepValidityAndRadians) {
   tt::drivers::sensors::AngleSample t{};
   t.valid = true;

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 namespace {
 
@@ -204,6 +205,88 @@ TEST(Reference, UnwrapKeepsHeadingNearTheEstimate) {
   EXPECT_NEAR(tt::fw::unwrap_near(0.1F, 6.2F), 0.1F + 6.2831853F, 1e-5F);
   EXPECT_NEAR(tt::fw::unwrap_near(3.0F, -3.0F), 3.0F - 6.2831853F, 1e-5F);
   EXPECT_NEAR(tt::fw::unwrap_near(1.0F, 1.2F), 1.0F, 1e-6F);
+}
+
+// Degenerate estimates and settings: slips at or below 0.05 (or NaN) are floored at 0.05, a
+// zero drawbar at 1 cm, a zero look-ahead reference speed at 1 cm/s; every output stays finite
+// and inside the steering bounds, in both turning directions.
+TEST(Reference, TinyOrNaNSlipIsFlooredAndTheFeedForwardStaysBounded) {
+  const tt::fw::VehicleGeometry geo{};
+  ReferenceGenerator rg;
+  rg.configure(tt::fw::GuidanceConfig{}, geo);
+  const Real nan = std::numeric_limits<Real>::quiet_NaN();
+  // kappa = 0.5 is above the floor: atan(1.4 * 0.05) / 0.5, inside the bound.
+  EXPECT_NEAR(rg.feedforward_delta_t(0.05F, 0.5F), std::atan(1.4F * 0.05F) / 0.5F, 1e-6F);
+  for (const Real slip : {0.05F, 0.01F, 0.0F, -1.0F, nan}) {
+    EXPECT_FLOAT_EQ(rg.feedforward_delta_t(0.01F, slip), std::atan(1.4F * 0.01F) / 0.05F) << slip;
+    EXPECT_FLOAT_EQ(rg.feedforward_delta_t(0.1F, slip), geo.delta_t_max_rad) << slip;
+    EXPECT_FLOAT_EQ(rg.feedforward_delta_t(-0.1F, slip), -geo.delta_t_max_rad) << slip;
+    const Real floor_i = rg.feedforward_delta_i(0.1F, 1.0F, 0.05F, 0.0F);
+    EXPECT_FLOAT_EQ(rg.feedforward_delta_i(0.1F, 1.0F, slip, 0.0F), floor_i) << slip;
+    EXPECT_LE(std::fabs(floor_i), geo.delta_i_max_rad) << slip;
+    EXPECT_FLOAT_EQ(rg.feedforward_delta_i(0.5F, 1.0F, slip, 0.0F), geo.delta_i_max_rad) << slip;
+    EXPECT_FLOAT_EQ(rg.feedforward_delta_i(-0.5F, 1.0F, slip, 0.0F), -geo.delta_i_max_rad) << slip;
+  }
+}
+
+TEST(Reference, ZeroDrawbarIsFlooredAndTheChainFeedForwardStaysBounded) {
+  tt::fw::VehicleGeometry geo{};
+  geo.drawbar_m = 0.0F;
+  ReferenceGenerator rg;
+  rg.configure(tt::fw::GuidanceConfig{}, geo);
+  tt::fw::VehicleGeometry one_cm = geo;
+  one_cm.drawbar_m = 0.01F;
+  ReferenceGenerator rg1;
+  rg1.configure(tt::fw::GuidanceConfig{}, one_cm);
+  for (const Real k : {0.0F, 0.02F, -0.02F, 0.1F}) {
+    const Real d = rg.chain_delta_i(k);
+    EXPECT_TRUE(std::isfinite(d)) << k;
+    EXPECT_LE(std::fabs(d), geo.delta_i_max_rad) << k;
+    EXPECT_FLOAT_EQ(d, rg1.chain_delta_i(k)) << k;
+  }
+}
+
+TEST(Reference, ZeroLookaheadReferenceSpeedGivesAFiniteReference) {
+  Path p;
+  ASSERT_EQ(p.build(straight_then_arc()), tt::fw::PathStatus::kOk);
+  tt::fw::GuidanceConfig g{};
+  g.generator = tt::fw::RefGenerator::kPaperLookahead;
+  g.lookahead_ref_speed_mps = 0.0F;
+  tt::fw::GuidanceConfig g1 = g;
+  g1.lookahead_ref_speed_mps = 0.01F;
+  ReferenceGenerator rg;
+  rg.configure(g, tt::fw::VehicleGeometry{});
+  ReferenceGenerator rg1;
+  rg1.configure(g1, tt::fw::VehicleGeometry{});
+  ReferenceInput in{};
+  in.est = on_straight(5.0F, 1.0F);
+  ReferenceMsg out{};
+  ReferenceMsg out1{};
+  rg.generate(p, in, out);
+  rg1.generate(p, in, out1);
+  for (int i = 0; i < tt::fw::kNx; ++i) {
+    EXPECT_TRUE(std::isfinite(out.xref[0][i])) << i;
+    EXPECT_FLOAT_EQ(out.xref[0][i], out1.xref[0][i]) << i;
+  }
+}
+
+TEST(Reference, TrimTimeConstantBelowTheSampleTimeTakesTheOffsetInOneStep) {
+  Path p;
+  ASSERT_EQ(p.build(tt::fw::make_straight(200.0F)), tt::fw::PathStatus::kOk);
+  tt::fw::GuidanceConfig g{};
+  g.trim_tau_s = 0.1F;  // shorter than the 0.2 s sample: no overshoot, a = 1
+  ReferenceGenerator rg;
+  rg.configure(g, tt::fw::VehicleGeometry{});
+  ReferenceInput in{};
+  in.engaged = true;
+  in.delta_t_meas_rad = 0.02F;
+  in.est = on_straight(10.0F, 1.0F);
+  ReferenceMsg out{};
+  rg.generate(p, in, out);
+  EXPECT_FLOAT_EQ(rg.trim_rad(), 0.02F);
+  in.delta_t_meas_rad = -0.5F;  // and bounded on the negative side
+  rg.generate(p, in, out);
+  EXPECT_FLOAT_EQ(rg.trim_rad(), -g.trim_max_rad);
 }
 
 }  // namespace

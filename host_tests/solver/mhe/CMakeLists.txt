@@ -1,6 +1,9 @@
 tt_add_gtest(test_solver_mhe
   SOURCES qp_test.cpp arrival_test.cpp mhe_test.cpp mhe_guard_test.cpp
   LIBS tt::solver)
+tt_add_gtest(test_solver_mhe_types
+  SOURCES mhe_types_test.cpp
+  LIBS tt::solver)
 # The optional steering bias b_t and the offset-free NMHE -> CeNMPC loop (docs/ctl.md section 7).
 tt_add_gtest(test_solver_mhe_bias
   SOURCES steer_bias_test.cpp

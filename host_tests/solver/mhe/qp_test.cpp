@@ -95,4 +95,47 @@ TEST(TailBoxQp, DefinedFailures) {
   EXPECT_EQ(qp.solve(gn, -one, one, z), Status::kNaN);
 }
 
+TEST(TailBoxQp, InfiniteDataIsRefusedNotTreatedAsNoBound) {
+  Qp qp;
+  MatH inf_pivot = MatH::Identity();
+  inf_pivot(0, 0) = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(qp.factorize(inf_pivot));
+  ASSERT_TRUE(qp.factorize(MatH::Identity()));
+  VecZ z = VecZ::Constant(7.0);
+  const VecZ g = VecZ::Zero();
+  const VecB one = VecB::Ones();
+  VecB lo = -one;
+  lo(1) = -std::numeric_limits<double>::infinity();
+  EXPECT_EQ(qp.solve(g, lo, one, z), Status::kNaN);
+  VecB hi = one;
+  hi(2) = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(qp.solve(g, -one, hi, z), Status::kNaN);
+  EXPECT_EQ(z, VecZ::Constant(7.0));  // z untouched on refusal
+}
+
+TEST(TailBoxQp, OverflowingObjectiveInEveryPatternIsNaN) {
+  Qp qp;
+  ASSERT_TRUE(qp.factorize(MatH::Identity()));
+  VecZ g = VecZ::Zero();
+  g.tail<kNb>().setConstant(1.0e308);  // finite, but g' z overflows at any bound of 1e10
+  const VecB big = VecB::Constant(1.0e10);
+  VecZ z;
+  int pattern = -1;
+  EXPECT_EQ(qp.solve(g, -big, big, z, &pattern), Status::kNaN);
+  EXPECT_EQ(pattern, -1);  // no pattern reported
+}
+
+TEST(TailBoxQp, PatternOutputIsOptional) {
+  Qp qp;
+  ASSERT_TRUE(qp.factorize(MatH::Identity()));
+  VecZ g = VecZ::Zero();
+  g(0) = 2.0;
+  g(kNz - 1) = -3.0;  // pushes the last variable to its upper bound 1
+  const VecB one = VecB::Ones();
+  VecZ z;
+  ASSERT_EQ(qp.solve(g, -one, one, z), Status::kOk);
+  EXPECT_DOUBLE_EQ(z(0), -2.0);
+  EXPECT_DOUBLE_EQ(z(kNz - 1), 1.0);
+}
+
 }  // namespace

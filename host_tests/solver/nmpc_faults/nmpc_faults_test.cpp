@@ -158,14 +158,23 @@ TEST(NmpcFaults, SolveHonoursTheGaussNewtonCap) {
   EXPECT_EQ(gn, 3);
 }
 
-TEST(NmpcFaults, QpCapOfOneCountsMaxIterEvents) {
-  NmpcSettings st;
-  st.qp_max_iter = 1;
+/// The QP capped at one iteration, started far off the reference (several bounds active).
+struct CappedQp {
   Nmpc<double> nmpc;
-  ASSERT_EQ(nmpc.init(st), Status::kOk);
   Problem<double> pr;
-  pr.x0(kYt) = 3.0;  // far off the reference: several bounds become active
-  pr.x0(kYi) = 3.0;
+  CappedQp() {
+    NmpcSettings st;
+    st.qp_max_iter = 1;
+    EXPECT_EQ(nmpc.init(st), Status::kOk);
+    pr.x0(kYt) = 3.0;
+    pr.x0(kYi) = 3.0;
+  }
+};
+
+TEST(NmpcFaults, QpCapOfOneCountsMaxIterEvents) {
+  CappedQp c;
+  Nmpc<double>& nmpc = c.nmpc;
+  const Problem<double>& pr = c.pr;
   Input<double> u;
   int hit = 0;
   for (int n = 0; n < 5; ++n) {
@@ -178,6 +187,48 @@ TEST(NmpcFaults, QpCapOfOneCountsMaxIterEvents) {
   }
   EXPECT_GT(hit, 0);
   EXPECT_EQ(nmpc.stats().maxiter_events, static_cast<std::uint32_t>(hit));
+}
+
+TEST(NmpcFaults, PrepareWithNonFinitePredictedParametersIsRejectedOnceInitialised) {
+  Nmpc<double> nmpc;
+  ASSERT_EQ(nmpc.init(NmpcSettings{}), Status::kOk);
+  Problem<double> pr;
+  pr.p(kEta) = kInfd;
+  EXPECT_EQ(nmpc.prepare(pr.p), Status::kNaN);
+  EXPECT_EQ(nmpc.stats().nan_faults, 1U);
+}
+
+TEST(NmpcFaults, QpCapHitInEveryIterationRunsSolveToItsCapWithBoundedInputs) {
+  CappedQp c;
+  Input<double> u;
+  int gn = 0;
+  // A step tolerance of 1 would stop after the first iteration if the QP had finished.
+  EXPECT_EQ(c.nmpc.solve(c.pr.x0, c.pr.p, c.pr.xref, c.pr.uref, u, 3, 1.0, gn), Status::kMaxIter);
+  EXPECT_EQ(gn, 3);
+  EXPECT_EQ(c.nmpc.stats().maxiter_events, 3U);  // every iteration hit the QP cap
+  EXPECT_TRUE((u.cwiseAbs().array() <= Input<double>(kPaperUMax[0], kPaperUMax[1]).array() + 1e-12).all());
+}
+
+TEST(NmpcFaults, SoftLowerStateBoundLimitsThePrediction) {
+  NmpcSettings st;
+  st.x_min[kYt] = 0.3;  // the reference asks for y_t = 0 from y_t = 0.5: the bound is hit
+  Nmpc<double> bounded;
+  ASSERT_EQ(bounded.init(st), Status::kOk);
+  Nmpc<double> free_nmpc;
+  ASSERT_EQ(free_nmpc.init(NmpcSettings{}), Status::kOk);
+  Problem<double> pr;
+  pr.x0(kYt) = 0.5;
+  pr.x0(kYi) = 0.5;
+  pr.xref.row(kYt).setZero();
+  pr.xref.row(kYi).setZero();
+  Input<double> u;
+  int gn = 0;
+  ASSERT_EQ(bounded.solve(pr.x0, pr.p, pr.xref, pr.uref, u, 50, 1e-9, gn), Status::kOk);
+  ASSERT_EQ(free_nmpc.solve(pr.x0, pr.p, pr.xref, pr.uref, u, 50, 1e-9, gn), Status::kOk);
+  const double ymin_b = bounded.predicted_states().row(kYt).minCoeff();
+  const double ymin_f = free_nmpc.predicted_states().row(kYt).minCoeff();
+  EXPECT_LT(ymin_f, 0.2);
+  EXPECT_GT(ymin_b, 0.29);  // soft: a small violation is allowed
 }
 
 }  // namespace
