@@ -1,6 +1,9 @@
 tt_add_gtest(test_solver_nmpc
   SOURCES nmpc_test.cpp box_qp_test.cpp
   LIBS tt::solver)
+tt_add_gtest(test_solver_box_qp_small
+  SOURCES box_qp_small_test.cpp
+  LIBS tt::solver)
 
 # Oracle: the same discretised OCP solved by Ipopt (host only; Debian coinor-libipopt-dev).
 if(TT_IS_HOST)
