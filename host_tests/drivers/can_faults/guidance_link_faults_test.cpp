@@ -6,6 +6,7 @@
 #include <array>
 #include <cstddef>
 
+#include "drivers/can/actuator_command.hpp"
 #include "drivers/can/can_node.hpp"
 #include "drivers/can/guidance_link.hpp"
 #include "drivers/can/isobus_guidance.hpp"
@@ -209,6 +210,46 @@ TEST(GuidanceLinkFaults, TheNodeCountsReceiveErrorsStandardFramesAndBusStateTran
   EXPECT_EQ(node.counters().bus_off_events, 2U);
   EXPECT_EQ(node.counters().recoveries, 1U);
   EXPECT_EQ(node.bus_state(), hal::CanBusState::Stopped);
+}
+
+TEST(ActuatorChannelFaults, ARefusedFrameIsRetriedEveryCycleWithTheNewestValueAndClampsCountOnce) {
+  can::ActuatorConfig c{};
+  c.period_us = 50000U;
+  c.tx_fault_after = 100U;
+  can::ActuatorChannel ch(c);
+  ScriptBus bus;
+  ch.set_command(Q16_16::from_int(10), true);
+  ch.service(bus, 0U);
+  EXPECT_EQ(bus.sent, 1);
+  ch.service(bus, 10000U);  // not due, nothing pending: silent
+  EXPECT_EQ(bus.sent, 1);
+  bus.tx_result = hal::CanTxResult::QueueFull;
+  ch.set_command(Q16_16::from_int(500), true);  // beyond max_command 100: clamped
+  ch.service(bus, 50000U);
+  EXPECT_EQ(bus.sent, 2);
+  EXPECT_TRUE(ch.tx().pending());
+  EXPECT_EQ(ch.counters().commands_clamped, 1U);
+  ch.set_command(Q16_16::from_int(-20), true);
+  ch.service(bus, 60000U);  // not due but pending: retried with -20
+  EXPECT_EQ(bus.sent, 3);
+  const hal::CanFrame refused = bus.last_sent;
+  bus.tx_result = hal::CanTxResult::Ok;
+  ch.service(bus, 70000U);
+  EXPECT_EQ(bus.sent, 4);
+  EXPECT_FALSE(ch.tx().pending());
+  EXPECT_EQ(bus.last_sent.data, refused.data) << "the retry carries the newest value";
+  EXPECT_EQ(can::actuator_raw_to_command(c, static_cast<std::int16_t>(
+                                              bus.last_sent.data[0] | (bus.last_sent.data[1] << 8U))),
+            Q16_16::from_int(-20));
+  EXPECT_EQ(ch.counters().commands_clamped, 1U) << "one clamped command, counted once";
+  ch.service(bus, 80000U);
+  EXPECT_EQ(bus.sent, 4);
+}
+
+TEST(ActuatorChannelFaults, RawToCommandWithAZeroScaleIsZeroNotADivisionByZero) {
+  can::ActuatorConfig c{};
+  c.raw_per_unit = Q16_16::zero();
+  EXPECT_EQ(can::actuator_raw_to_command(c, 1234), Q16_16::zero());
 }
 
 }  // namespace
