@@ -3,15 +3,15 @@
 # host-coverage build after its tests ran (toolchain/test.sh runs it as its host-coverage stage).
 # Throw branches and branches the compiler marks unreachable are excluded (the control path
 # has no exceptions; the remaining throw edges come from inlined library code).
-# Writes build/host-coverage/coverage/{summary.txt,summary.json,<folder>.txt} and fails if branch
-# coverage of the three folders together is below TT_COVERAGE_BRANCH_MIN. The goal is 90 %; the
-# default gate is 86 % (measured 87.5 % with the corpus replay and solver fault tests, docs/cov.md; 81.8 % when the stage was added, docs/rel.md): a ratchet that
-# stops regressions while the remainder listed in docs/rel.md is tested. Raise it as tests land.
+# Writes build/host-coverage/coverage/{summary.txt,summary.json,branches.txt,<folder>.txt} and fails if branch
+# coverage of the three folders together is below TT_COVERAGE_BRANCH_MIN. The default gate is
+# the issue's goal, 90 % (measured above it since the field-level decoder, CAN, App and solver
+# fault tests; the remainder with reasons: docs/cov.md). 81.8 % when the stage was added.
 # Usage: toolchain/coverage.sh [build dir]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build/host-coverage}
-min=${TT_COVERAGE_BRANCH_MIN:-86}
+min=${TT_COVERAGE_BRANCH_MIN:-90}
 out="$build/coverage"
 mkdir -p "$out"
 common=(-r . "$build" -j "${TT_JOBS:-2}" --exclude-throw-branches --exclude-unreachable-branches
@@ -20,6 +20,9 @@ for d in firmware solver drivers; do
   gcovr "${common[@]}" --filter "$d/" --txt "$out/$d.txt" --print-summary >"$out/$d.summary" 2>&1 || true
   echo "coverage $d: $(grep -E '^(lines|branches):' "$out/$d.summary" | tr '\n' ' ')"
 done
+# Per file: branches, covered, and the lines that still have an uncovered branch (the remainder
+# that docs/cov.md explains).
+gcovr "${common[@]}" --filter 'firmware/' --filter 'solver/' --filter 'drivers/' -b --txt "$out/branches.txt"
 gcovr "${common[@]}" --filter 'firmware/' --filter 'solver/' --filter 'drivers/' \
   --txt "$out/summary.txt" --json-summary "$out/summary.json" --json-summary-pretty \
   --print-summary --fail-under-branch "$min" | tee "$out/total.summary"
