@@ -1,5 +1,11 @@
 tt_add_gtest(test_solver_mhe
-  SOURCES qp_test.cpp arrival_test.cpp mhe_test.cpp mhe_guard_test.cpp
+  SOURCES qp_test.cpp arrival_test.cpp mhe_test.cpp
+  LIBS tt::solver)
+# Guard and rejection paths, and the mhe_types helpers: each in its own executable so that its
+# template instances are the only ones of their translation unit and link (gcov reports no
+# branch data for a line with several instances, e.g. Mhe<float> and Mhe<double> in mhe_test.cpp).
+tt_add_gtest(test_solver_mhe_guard
+  SOURCES mhe_guard_test.cpp
   LIBS tt::solver)
 tt_add_gtest(test_solver_mhe_types
   SOURCES mhe_types_test.cpp

@@ -90,16 +90,39 @@ TEST(MheGuard, RefineIterationCountIsClampedToZeroAndToTheCap) {
   EXPECT_TRUE(e.x.allFinite());
 }
 
-TEST(MheGuard, WithoutHitchPseudoMeasurementTheEstimatorStillTracks) {
+/// Runs 60 samples with settings s; every estimate after the first window is ok and near truth.
+void expect_tracks(const sv::MheSettings<double>& s) {
   const auto d = short_run(60);
-  sv::MheSettings<double> s;
-  s.sigma_hitch = 0.0;  // disables the articulation identity term
   const Trace tr = run_mhe<double>(d, s);
   ASSERT_GE(tr.first_valid, 0);
   for (std::size_t k = static_cast<std::size_t>(tr.first_valid); k < d.size(); ++k) {
     EXPECT_EQ(tr.status[k], Status::kOk) << k;
     EXPECT_LT(std::abs(tr.est[k](mh::kSXt) - d[k].truth(mh::kSXt)), 0.2) << k;
   }
+}
+
+TEST(MheGuard, WithoutHitchPseudoMeasurementTheEstimatorStillTracks) {
+  sv::MheSettings<double> s;
+  s.sigma_hitch = 0.0;  // disables the articulation identity term
+  expect_tracks(s);
+}
+
+TEST(MheGuard, WithTheSteeringRateTermTheEstimatorStillTracks) {
+  sv::MheSettings<double> s;
+  s.sigma_du << 0.02, 0.02;  // optional term, off by default
+  expect_tracks(s);
+}
+
+TEST(MheGuard, ConsecutiveMissCounterSaturatesInsteadOfWrapping) {
+  auto m = std::make_unique<sv::Mhe<double>>();
+  m->init(sv::MheSettings<double>{});
+  const sv::MeasurementValid none{};
+  sv::Estimate<double> e;
+  for (int k = 0; k < 60003; ++k) {  // no fix at all: the estimator keeps initialising
+    ASSERT_EQ(m->feedback(sv::Measurement<double>::Zero(), none, sv::Input<double>::Zero(), e), Status::kOk);
+  }
+  EXPECT_EQ(e.consecutive_misses, 60000U);  // a wrap to 0 would look like a fresh fix
+  EXPECT_EQ(e.quality, EstimateQuality::kInitialising);
 }
 
 // ---- Mhe: initialisation from the first window -----------------------------------------

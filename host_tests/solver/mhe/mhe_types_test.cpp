@@ -1,7 +1,6 @@
 // The estimators' measurement / input sanitising and model helpers (mhe_types.hpp): a fix is a
 // pair, a bad input keeps the last valid one, the state Jacobian does not depend on the input
 // Jacobian being asked for, angle wrapping for any input, the steering-rate weight.
-// (Its own executable: the inline helpers are then instantiated from this file only.)
 #include <gtest/gtest.h>
 
 #include <cmath>
