@@ -386,6 +386,16 @@ TEST(EstCtrl, PlanWithNoOrTooManyValidNodesIsRejected) {
   }
 }
 
+TEST(EstCtrl, PlanWithANonFiniteJointAngleIsRejected) {
+  Rig r;
+  ASSERT_FALSE(r.cycle().fallback);
+  r.ctrl.base_i = std::numeric_limits<float>::quiet_NaN();  // delta_i NaN, delta_t finite
+  const auto& o = r.cycle();
+  EXPECT_TRUE(o.fallback);
+  EXPECT_TRUE(o.non_finite);
+  EXPECT_FLOAT_EQ(o.cmd.delta_i_ref_rad, -0.06F);  // u[1] of the last valid plan
+}
+
 TEST(EstCtrl, HoldIndexStaysInsideAShortLastPlan) {
   Rig r;
   r.ctrl.nodes = 1U;  // a plan with a single valid node

@@ -296,6 +296,35 @@ TEST(PathTracker, MovesAtMostFourSegmentsPerUpdate) {
   EXPECT_NEAR(m2.s_m, 8.5F, 1e-4F);
 }
 
+TEST(PathTracker, ReversingIntoThePreviousSegmentStepsBack) {
+  const Path p = build(tt::fw::make_figure8(25.0F, 10.0F));
+  PathTracker trk;
+  const Real s1 = p.segment_start_s(1U);
+  for (Real s = s1 - 2.0F; s <= s1 + 2.0F; s += 0.2F) {
+    const auto pt = p.at(s);
+    static_cast<void>(trk.update(p, pt.x_m, pt.y_m));
+  }
+  ASSERT_EQ(trk.segment(), 1U);
+  const auto back = p.at(s1 - 1.0F);
+  const auto m = trk.update(p, back.x_m, back.y_m);
+  EXPECT_EQ(m.segment, 0U);
+  EXPECT_NEAR(m.s_m, s1 - 1.0F, 1e-3F);
+}
+
+TEST(PathTracker, ReversingAtTheStartOfTheFirstLapStaysOnTheFirstSegment) {
+  PathSpec spec = tt::fw::make_figure8(25.0F, 10.0F);
+  spec.closed = true;
+  const Path p = build(spec);
+  PathTracker trk;
+  const auto a = p.at(1.0F);
+  static_cast<void>(trk.update(p, a.x_m, a.y_m));
+  ASSERT_EQ(trk.segment(), 0U);
+  const auto start = p.at(0.0F);
+  const auto m = trk.update(p, start.x_m, start.y_m);  // at the start of lap 0: no lap -1
+  EXPECT_EQ(m.segment, 0U);
+  EXPECT_NEAR(m.s_m, 0.0F, 1e-3F);
+}
+
 TEST(PathTracker, ReversingThroughTheSeamOfAClosedPathStepsBackOneLap) {
   PathSpec spec = tt::fw::make_figure8(25.0F, 10.0F);
   spec.closed = true;

@@ -91,14 +91,19 @@ TEST(MheGuard, RefineIterationCountIsClampedToZeroAndToTheCap) {
 }
 
 /// Runs 60 samples with settings s; every estimate after the first window is ok and near truth.
+/// Also: the window cost with these settings is finite and positive.
 void expect_tracks(const sv::MheSettings<double>& s) {
   const auto d = short_run(60);
-  const Trace tr = run_mhe<double>(d, s);
+  auto m = std::make_unique<sv::Mhe<double>>();
+  const Trace tr = run_mhe<double>(d, s, m.get());
   ASSERT_GE(tr.first_valid, 0);
   for (std::size_t k = static_cast<std::size_t>(tr.first_valid); k < d.size(); ++k) {
     EXPECT_EQ(tr.status[k], Status::kOk) << k;
     EXPECT_LT(std::abs(tr.est[k](mh::kSXt) - d[k].truth(mh::kSXt)), 0.2) << k;
   }
+  const double c = m->cost();
+  EXPECT_TRUE(std::isfinite(c));
+  EXPECT_GT(c, 0.0);
 }
 
 TEST(MheGuard, WithoutHitchPseudoMeasurementTheEstimatorStillTracks) {
@@ -135,6 +140,22 @@ TEST(MheInit, OldestSampleWithoutTrailerFixDelaysTheStartByOneSample) {
   d[0].mask[mh::kYYi] = false;
   const Trace late = run_mhe<double>(d, sv::MheSettings<double>{});
   EXPECT_EQ(late.first_valid, clean.first_valid + 1);
+}
+
+TEST(MheInit, TrailerWithoutFixesAfterTheFirstSampleDelaysTheStart) {
+  auto d = short_run(60);
+  const Trace clean = run_mhe<double>(d, sv::MheSettings<double>{});
+  ASSERT_GE(clean.first_valid, 0);
+  for (std::size_t k = 1U; k <= 20U; ++k) {  // the tractor moves, the trailer's heading is unknown
+    d[k].mask[mh::kYXi] = false;
+    d[k].mask[mh::kYYi] = false;
+  }
+  const Trace late = run_mhe<double>(d, sv::MheSettings<double>{});
+  ASSERT_GE(late.first_valid, 0);
+  EXPECT_GT(late.first_valid, clean.first_valid);
+  for (int k = 0; k < late.first_valid; ++k) {
+    EXPECT_EQ(late.quality[static_cast<std::size_t>(k)], EstimateQuality::kInitialising) << k;
+  }
 }
 
 TEST(MheInit, WithoutSpeedAndHitchMeasurementsTheyStartAtZeroAndPositionsStillFit) {

@@ -125,6 +125,18 @@ TEST(TailBoxQp, OverflowingObjectiveInEveryPatternIsNaN) {
   EXPECT_EQ(pattern, -1);  // no pattern reported
 }
 
+TEST(TailBoxQp, OverflowInTheFreeHeadIsNaN) {
+  Qp qp;
+  MatH h = MatH::Identity();
+  h(0, 0) = 1.0e-20;  // positive definite, but the head variable's step is 1e20 g
+  ASSERT_TRUE(qp.factorize(h));
+  VecZ g = VecZ::Zero();
+  g(0) = 1.0e295;  // the forward substitution stays finite (1e305), the backward one overflows
+  const VecB one = VecB::Ones();
+  VecZ z;
+  EXPECT_EQ(qp.solve(g, -one, one, z), Status::kNaN);
+}
+
 TEST(TailBoxQp, PatternOutputIsOptional) {
   Qp qp;
   ASSERT_TRUE(qp.factorize(MatH::Identity()));
