@@ -189,11 +189,12 @@ TEST(NmpcFaults, QpCapOfOneCountsMaxIterEvents) {
   EXPECT_EQ(nmpc.stats().maxiter_events, static_cast<std::uint32_t>(hit));
 }
 
-TEST(NmpcFaults, PrepareWithNonFinitePredictedParametersIsRejectedOnceInitialised) {
+TEST(NmpcFaults, PrepareWithNonFinitePredictedParametersIsCountedAndRefused) {
   Nmpc<double> nmpc;
-  ASSERT_EQ(nmpc.init(NmpcSettings{}), Status::kOk);
   Problem<double> pr;
   pr.p(kEta) = kInfd;
+  EXPECT_EQ(nmpc.prepare(pr.p), Status::kNotInitialised);  // before init: not initialised
+  ASSERT_EQ(nmpc.init(NmpcSettings{}), Status::kOk);
   EXPECT_EQ(nmpc.prepare(pr.p), Status::kNaN);
   EXPECT_EQ(nmpc.stats().nan_faults, 1U);
 }
