@@ -87,6 +87,17 @@ TEST(Calibration, RangeChecksNameTheField) {
       {[](s::CalibrationRecord& r) { r.pot.offset_counts = 10; }, "pot.offset_counts"},
       {[](s::CalibrationRecord& r) { r.pot.max_abs_angle_deg = Q16_16::from_int(120); }, "pot.max_abs_angle_deg"},
       {[](s::CalibrationRecord& r) { r.pot.table_points = 1U; }, "pot.table_points"},
+      {[](s::CalibrationRecord& r) { r.pot.table_points = 10U; }, "pot.table_points"},  // > kMaxCalPoints
+      {[](s::CalibrationRecord& r) {
+         r.pot.table_points = 2U;
+         r.pot.table[0] = {-1, Q16_16::from_int(-40)};
+         r.pot.table[1] = {2000, Q16_16::from_int(0)};
+       },
+       "pot.table.counts"},
+      {[](s::CalibrationRecord& r) { r.pot.adc_full_scale = 65536U; }, "pot.adc_full_scale"},  // > 16 bits
+      {[](s::CalibrationRecord& r) { r.pot.recovery_samples = 101U; }, "pot.recovery_samples"},
+      {[](s::CalibrationRecord& r) { r.drawbar.adc_full_scale = 65536U; }, "drawbar.adc_full_scale"},
+      {[](s::CalibrationRecord& r) { r.drawbar.recovery_samples = 101U; }, "drawbar.recovery_samples"},
       {[](s::CalibrationRecord& r) {
          r.pot.table_points = 3U;
          r.pot.table[0] = {100, Q16_16::from_int(-40)};
@@ -129,6 +140,20 @@ TEST(Calibration, RangeChecksNameTheField) {
     ASSERT_NE(k.field, nullptr) << c.field;
     EXPECT_STREQ(k.field, c.field);
   }
+}
+
+TEST(Calibration, EveryStatusHasItsOwnText) {
+  const s::CalStatus all[] = {s::CalStatus::Ok, s::CalStatus::BadMagic, s::CalStatus::BadVersion,
+                              s::CalStatus::BadCrc, s::CalStatus::BadField};
+  for (std::size_t i = 0U; i < 5U; ++i) {
+    ASSERT_NE(s::to_string(all[i]), nullptr);
+    for (std::size_t j = 0U; j < i; ++j) {
+      EXPECT_STRNE(s::to_string(all[i]), s::to_string(all[j])) << i << " " << j;
+    }
+  }
+  EXPECT_STREQ(s::to_string(s::CalStatus::Ok), "ok");
+  EXPECT_STREQ(s::to_string(static_cast<s::CalStatus>(77)), s::to_string(s::CalStatus::BadField))
+      << "an unknown value reads as a field error, never as ok";
 }
 
 TEST(Calibration, CrcChangesWhenAnyHitchFieldChanges) {

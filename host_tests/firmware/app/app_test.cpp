@@ -440,6 +440,33 @@ TEST(App, EachPlausibilityOperandAloneIsAFault) {
   }
 }
 
+// Operator inputs are edges: a button held down over many ticks is one press, so a held engage
+// cannot re-engage by itself after a disengage.
+TEST(App, AHeldOperatorButtonIsOnePress) {
+  Rig r;
+  ASSERT_EQ(r.init(), tt::fw::InitStatus::kOk);
+  r.run(20 * 12);  // the estimator converges: ready
+  ASSERT_EQ(g_app.supervisor().mode(), tt::fw::Mode::kStandby);
+  ASSERT_TRUE(g_app.telemetry().ready);
+  const std::uint32_t t0 = g_app.supervisor().transitions();
+  tt::fw::Mode at5 = tt::fw::Mode::kInit;
+  for (int i = 0; i < 30; ++i) {  // engage and disengage both held: one engage edge, one disengage edge
+    r.in = healthy_inputs(r.now);
+    r.in.op.engage = true;
+    r.in.op.disengage = i >= 10;
+    r.in.op.reset = true;
+    ManualClock::ticks() += 50U;
+    g_app.tick(r.now, r.in, r.out);
+    r.now += 10000U;
+    if (i == 5) {
+      at5 = g_app.supervisor().mode();
+    }
+  }
+  EXPECT_EQ(at5, tt::fw::Mode::kEngaged) << "the first edge engaged";
+  EXPECT_EQ(g_app.supervisor().mode(), tt::fw::Mode::kStandby) << "the held engage did not re-engage";
+  EXPECT_EQ(g_app.supervisor().transitions() - t0, 2U);
+}
+
 TEST(App, SensorSamplesOutOfRangeOrStaleAreCountedFaults) {
   Rig r;
   ASSERT_EQ(r.init(), tt::fw::InitStatus::kOk);
