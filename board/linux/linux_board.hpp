@@ -21,25 +21,31 @@ class LinuxBoard {
   static constexpr std::uint8_t kPotChannel = 0U;
   static constexpr std::uint8_t kDrawbarChannel = 1U;
   static constexpr std::uint8_t kHitchChannel = 2U;  ///< attached only when calibration.hitch_fitted
+  static constexpr std::uint8_t kPedalChannel = 3U;  ///< attached only when adc.pedal_path is given
 
   struct InitReport {
     linux_config::LoadResult config{};
     linux_can::OpenResult can{};
     linux_uart::UartOpenResult uart{};
+    bool gnss2_fitted = false;
+    linux_uart::UartOpenResult uart2{};  ///< ok also when no second receiver is fitted
     int adc_pot_errno = -1;
     int adc_drawbar_errno = -1;
     bool hitch_fitted = false;
     int adc_hitch_errno = -1;  ///< 0 also when no hitch sensor is fitted (nothing to open)
+    bool pedal_fitted = false;
+    int adc_pedal_errno = -1;  ///< 0 also when no pedal sensor is fitted
     linux_rt::RtStatus rt{};
     /// Configuration valid and every device open (real time is best effort, not required).
     [[nodiscard]] bool ok() const noexcept {
-      return config.ok() && can.ok && uart.ok && adc_pot_errno == 0 && adc_drawbar_errno == 0 &&
-             adc_hitch_errno == 0;
+      return config.ok() && can.ok && uart.ok && uart2.ok && adc_pot_errno == 0 && adc_drawbar_errno == 0 &&
+             adc_hitch_errno == 0 && adc_pedal_errno == 0;
     }
   };
 
   /// Load and validate the configuration; only if it is valid, open CAN (with receive filters
-  /// for the valve's Machine Info), the GNSS UART and the ADC channels, start the tick and
+  /// for the valve's Machine Info), the GNSS UART (and the trailer receiver's, gnss2.*, when
+  /// configured) and the ADC channels (hitch and pedal only when configured), start the tick and
   /// enter real time. Every failure is reported, none aborts the others.
   InitReport init(const char* config_path) noexcept;
   /// Human-readable report, one line per item, to `fd` (stderr for systemd's journal).
@@ -47,6 +53,8 @@ class LinuxBoard {
 
   drivers::hal::CanBus& can() noexcept { return can_; }
   drivers::hal::Uart& gnss_uart() noexcept { return uart_; }
+  /// The trailer antenna's receiver (gnss2.*); closed (reads nothing) when not fitted.
+  drivers::hal::Uart& gnss2_uart() noexcept { return uart2_; }
   drivers::hal::Adc& adc() noexcept { return adc_; }
   drivers::hal::MonotonicClock& clock() noexcept { return clock_; }
   drivers::hal::PeriodicTick& tick() noexcept { return tick_; }
@@ -56,6 +64,7 @@ class LinuxBoard {
   drivers::config::BoardConfig cfg_{};
   linux_can::SocketCanBus can_{};
   linux_uart::LinuxUart uart_{};
+  linux_uart::LinuxUart uart2_{};
   linux_adc::IioAdc adc_{12U};
   linux_time::MonotonicClock clock_{};
   linux_time::PeriodicTick tick_{};

@@ -3,7 +3,7 @@
 //   tt_steering --config FILE [--ticks N]
 //
 // Start-up: load and validate the configuration, open every device (LinuxBoard: SocketCAN,
-// GNSS UART, IIO ADC channels), enter real time (SCHED_FIFO, mlockall), load the path file,
+// GNSS UARTs, IIO ADC channels), enter real time (SCHED_FIFO, mlockall), load the path file,
 // initialise tt::fw::App. Any failure is reported on stderr (systemd's journal) and ends the
 // process before an actuator is commanded. Then the 100 Hz loop on the board's absolute-deadline
 // tick (clock_nanosleep, TIMER_ABSTIME): read CAN, GNSS and the ADC sensors, App::tick(), send
@@ -11,13 +11,20 @@
 // SIGTERM / SIGINT, after which the valves are released (neutral, disengaged) before exit.
 //
 // I/O mapping of this board (docs/pil.md "Linux PLC"):
-//   GNSS UART            -> tractor antenna fix (one receiver: the trailer antenna is not
-//                           available, GnssSample::trailer_valid = false) and speed over ground
+//   GNSS UART (gnss.*)   -> tractor antenna fix and speed over ground (held between epochs
+//                           while the fix is at most 150 ms old: plc::kSpeedHoldUs)
+//   GNSS2 UART (gnss2.*, optional) -> trailer antenna fix (x_i, y_i), same origin; used only
+//                           when both fix times are within 50 ms (plc::same_epoch), else
+//                           trailer_valid = false for that tick; not configured: always false
 //   ADC pot (channel 0)  -> delta_t; ADC drawbar (channel 1) -> delta_i
 //   ADC hitch (channel 2, adc.hitch_path) -> beta, only when calibration hitch.fitted = 1
 //                           (DrawbarAngleSensor from the record's hitch block, stuck detection
 //                           off); not fitted: the channel is not opened, beta invalid
-//   pedal position       -> no sensor on this board (invalid: the speed loop stays released)
+//   ADC pedal (channel 3, adc.pedal_path, optional) -> pedal position 0..1, linear between
+//                           pedal.zero_counts and pedal.full_counts; below pedal.open_below or
+//                           above pedal.short_above: pedal invalid (a speed-sensor fault in the
+//                           firmware); not configured: pedal invalid, the speed loop stays released
+//   The firmware can engage only with both receivers and the pedal channel configured.
 //   ISOBUS steering valve-> engage handshake and the operator's consent: the firmware requests
 //                           engagement while ready(); the operator's engage is the valve's
 //                           Engaged state, a disengagement at the valve is the operator's
@@ -61,7 +68,7 @@ int usage() {
 }
 
 int run(std::uint64_t max_ticks) {
-  static tt::board::plc::PlcIo io(g_board.config(), g_board.gnss_uart());
+  static tt::board::plc::PlcIo io(g_board.config(), g_board.gnss_uart(), g_board.gnss2_uart());
   if (!io.configure()) {
     say("sensor calibration rejected");
     return 2;

@@ -138,8 +138,11 @@ int main(int argc, char** argv) {
     if (r.can.ok) {
       dump_can(g_board.can(), seconds);
     }
-    const std::uint8_t channels = r.hitch_fitted ? 3U : 2U;  // pot, drawbar[, hitch]
-    for (std::uint8_t ch = 0U; ch < channels; ++ch) {
+    // pot, drawbar[, hitch][, pedal]: only the channels the configuration opened
+    for (std::uint8_t ch = 0U; ch <= LinuxBoard::kPedalChannel; ++ch) {
+      if ((ch == LinuxBoard::kHitchChannel && !r.hitch_fitted) || (ch == LinuxBoard::kPedalChannel && !r.pedal_fitted)) {
+        continue;
+      }
       const hal::AdcReading a = g_board.adc().read(ch);
       std::printf("adc %u: %u counts (status %u)\n", static_cast<unsigned>(ch), static_cast<unsigned>(a.counts),
                   static_cast<unsigned>(a.status));

@@ -16,7 +16,8 @@ enum class Key : std::uint8_t {
   CanInterface, CanOwn, CanValve, CanPeriod, CanInfoTimeout, CanTxFault,
   DaId, DaMin, DaMax, DaRawPerUnit, DaRawOffset, DaPeriod,
   PaId, PaMin, PaMax, PaRawPerUnit, PaRawOffset, PaPeriod,
-  GnssDevice, GnssBaud, AdcPotPath, AdcBarPath, AdcHitchPath,
+  GnssDevice, GnssBaud, Gnss2Device, Gnss2Baud, AdcPotPath, AdcBarPath, AdcHitchPath,
+  AdcPedalPath, PedZero, PedFull, PedOpenBelow, PedShortAbove,
   OriginLat, OriginLon, OriginHeight, PathFile,
   RtTick, RtPriority, RtLock,
   Count
@@ -53,8 +54,12 @@ constexpr KeyDef kKeys[kKeyCount] = {
     {"pedal_actuator.can_id", true}, {"pedal_actuator.min_command", false},
     {"pedal_actuator.max_command", false}, {"pedal_actuator.raw_per_unit", false},
     {"pedal_actuator.raw_offset", false}, {"pedal_actuator.period_us", false},
-    {"gnss.device", true}, {"gnss.baud", true}, {"adc.pot_path", false}, {"adc.drawbar_path", false},
-    {"adc.hitch_path", false},
+    {"gnss.device", true}, {"gnss.baud", true},
+    {"gnss2.device", false}, {"gnss2.baud", false},  // gnss2.baud: required with gnss2.device (finish())
+    {"adc.pot_path", false}, {"adc.drawbar_path", false}, {"adc.hitch_path", false},
+    {"adc.pedal_path", false},  // pedal.zero_counts / .full_counts: required with adc.pedal_path (finish())
+    {"pedal.zero_counts", false}, {"pedal.full_counts", false}, {"pedal.open_below", false},
+    {"pedal.short_above", false},
     {"origin.lat_deg", true}, {"origin.lon_deg", true}, {"origin.height_m", false}, {"path.file", true},
     {"rt.tick_period_us", false}, {"rt.priority", false}, {"rt.lock_memory", false},
 };
@@ -65,6 +70,15 @@ struct Slice {
   const char* p = nullptr;
   std::size_t n = 0U;
 };
+
+template <std::size_t N>
+std::size_t len_z(const char (&s)[N]) noexcept {
+  std::size_t n = 0U;
+  while (n < N && s[n] != '\0') {
+    ++n;
+  }
+  return n;
+}
 
 bool is_space(char c) noexcept { return c == ' ' || c == '\t' || c == '\r'; }
 
@@ -365,8 +379,36 @@ class Parser {
         }
       }
     }
+    // The second receiver and the pedal channel are optional; given, they need their settings.
+    if (seen_[index(Key::Gnss2Device)] != seen_[index(Key::Gnss2Baud)]) {
+      const Key k = seen_[index(Key::Gnss2Device)] ? Key::Gnss2Baud : Key::Gnss2Device;
+      error_z(ConfigErrorKind::MissingKey, kKeys[index(k)].name, nullptr, "gnss2.device and gnss2.baud go together");
+    }
+    const bool pedal = seen_[index(Key::AdcPedalPath)];
+    constexpr Key kPedalKeys[4] = {Key::PedZero, Key::PedFull, Key::PedOpenBelow, Key::PedShortAbove};
+    for (std::size_t i = 0U; i < 4U; ++i) {
+      const Key k = kPedalKeys[i];
+      if (pedal && i < 2U && !seen_[index(k)]) {
+        error_z(ConfigErrorKind::MissingKey, kKeys[index(k)].name, nullptr, "required with adc.pedal_path");
+      } else if (!pedal && seen_[index(k)]) {
+        error_z(ConfigErrorKind::Invalid, kKeys[index(k)].name, nullptr, "pedal scaling without adc.pedal_path");
+      }
+    }
     if (res_.error_count != 0U) {
       return;
+    }
+    cfg_.pedal.fitted = pedal;
+    const PedalScaling& ps = cfg_.pedal;
+    const std::uint16_t lo = ps.zero_counts < ps.full_counts ? ps.zero_counts : ps.full_counts;
+    const std::uint16_t hi = ps.zero_counts < ps.full_counts ? ps.full_counts : ps.zero_counts;
+    if (pedal && lo == hi) {
+      error_z(ConfigErrorKind::Invalid, "pedal.full_counts", nullptr, "equal to pedal.zero_counts (no span)");
+    } else if (pedal && (ps.open_below > lo || ps.short_above < hi)) {
+      error_z(ConfigErrorKind::Invalid, ps.open_below > lo ? "pedal.open_below" : "pedal.short_above", nullptr,
+              "fault rail inside the pedal's zero..full span");
+    }
+    if (cfg_.gnss2_device[0] != '\0' && equals(Slice{&cfg_.gnss2_device[0], len_z(cfg_.gnss2_device)}, &cfg_.gnss_device[0])) {
+      error_z(ConfigErrorKind::Invalid, "gnss2.device", nullptr, "same device as gnss.device");
     }
     const char* field = nullptr;
     if (!can::validate(cfg_.can.guidance, &field)) {
@@ -438,6 +480,19 @@ class Parser {
       return;
     }
     dst = x;
+  }
+
+  void set_baud(std::uint32_t& dst, Slice v, std::uint32_t no, Slice key) noexcept {
+    constexpr std::int64_t kI32 = 0x7FFFFFFFLL;
+    std::int64_t b = 0;
+    const NumStatus st = to_int(v, 1, kI32, b);
+    const bool known = b == 4800 || b == 9600 || b == 19200 || b == 38400 || b == 57600 || b == 115200 ||
+                       b == 230400 || b == 460800 || b == 921600;
+    if (st != NumStatus::Ok || !known) {
+      num_error(st == NumStatus::Ok ? NumStatus::Range : st, no, key);
+    } else {
+      dst = static_cast<std::uint32_t>(b);
+    }
   }
 
   template <std::size_t N>
@@ -523,7 +578,6 @@ class Parser {
     can::ActuatorConfig& da = cfg_.can.drawbar;
     can::ActuatorConfig& pa = cfg_.can.pedal;
     constexpr std::int64_t kU32 = 0xFFFFFFFFLL;
-    constexpr std::int64_t kI32 = 0x7FFFFFFFLL;
     switch (k) {
       case Key::CalCrc: set_int(file_crc_, v, 0, kU32, no, key); break;
       case Key::PotFullScale: set_int(pot.adc_full_scale, v, 1, 65535, no, key); break;
@@ -554,21 +608,17 @@ class Parser {
       case Key::PaRawOffset: set_int(pa.raw_offset, v, -32768, 32767, no, key); break;
       case Key::PaPeriod: set_int(pa.period_us, v, 1000, 1000000, no, key); break;
       case Key::GnssDevice: set_str(cfg_.gnss_device, v, no, key); break;
-      case Key::GnssBaud: {
-        std::int64_t b = 0;
-        const NumStatus st = to_int(v, 1, kI32, b);
-        const bool known = b == 4800 || b == 9600 || b == 19200 || b == 38400 || b == 57600 || b == 115200 ||
-                           b == 230400 || b == 460800 || b == 921600;
-        if (st != NumStatus::Ok || !known) {
-          num_error(st == NumStatus::Ok ? NumStatus::Range : st, no, key);
-        } else {
-          cfg_.gnss_baud = static_cast<std::uint32_t>(b);
-        }
-        break;
-      }
+      case Key::GnssBaud: set_baud(cfg_.gnss_baud, v, no, key); break;
+      case Key::Gnss2Device: set_str(cfg_.gnss2_device, v, no, key); break;
+      case Key::Gnss2Baud: set_baud(cfg_.gnss2_baud, v, no, key); break;
       case Key::AdcPotPath: set_str(cfg_.adc_pot_path, v, no, key); break;
       case Key::AdcBarPath: set_str(cfg_.adc_drawbar_path, v, no, key); break;
       case Key::AdcHitchPath: set_str(cfg_.adc_hitch_path, v, no, key); break;
+      case Key::AdcPedalPath: set_str(cfg_.adc_pedal_path, v, no, key); break;
+      case Key::PedZero: set_int(cfg_.pedal.zero_counts, v, 0, 65535, no, key); break;
+      case Key::PedFull: set_int(cfg_.pedal.full_counts, v, 0, 65535, no, key); break;
+      case Key::PedOpenBelow: set_int(cfg_.pedal.open_below, v, 0, 65535, no, key); break;
+      case Key::PedShortAbove: set_int(cfg_.pedal.short_above, v, 0, 65535, no, key); break;
       case Key::OriginLat: set_f64(cfg_.origin.lat_deg, v, -90.0, 90.0, no, key); break;
       case Key::OriginLon: set_f64(cfg_.origin.lon_deg, v, -180.0, 180.0, no, key); break;
       case Key::OriginHeight: set_f64(cfg_.origin.height_m, v, -1000.0, 10000.0, no, key); break;

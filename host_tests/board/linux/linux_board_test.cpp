@@ -8,6 +8,7 @@
 
 #include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <string>
 
 #include "config_text.hpp"
@@ -51,6 +52,39 @@ std::string report_of(const tt::board::LinuxBoard::InitReport& r, const std::str
   return std::string(rep);
 }
 
+/// A pseudo-terminal standing in for a GNSS receiver: the board opens `pts`, the test writes
+/// to `master`. master < 0 if it could not be created.
+struct Pty {
+  int master = -1;
+  char pts[128] = {};
+};
+
+Pty open_pty() {
+  Pty p{};
+  p.master = posix_openpt(O_RDWR | O_NOCTTY);
+  if (p.master >= 0 && (grantpt(p.master) != 0 || unlockpt(p.master) != 0 || ptsname_r(p.master, p.pts, sizeof p.pts) != 0)) {
+    close(p.master);
+    p.master = -1;
+  }
+  return p;
+}
+
+/// Write an NMEA line to the receiver side and read it back through the board's UART; the
+/// number of bytes that arrived (within 2 s).
+std::size_t echo_through(const Pty& p, tt::drivers::hal::Uart& uart, const char* line) {
+  const std::size_t n = std::strlen(line);
+  if (write(p.master, line, n) != static_cast<ssize_t>(n)) {
+    return 0U;
+  }
+  std::uint8_t buf[64];
+  std::size_t got = 0U;
+  for (int i = 0; i < 2000 && got < n && got < sizeof buf; ++i) {
+    got += uart.read(buf + got, sizeof buf - got);
+    usleep(1000);
+  }
+  return got;
+}
+
 }  // namespace
 
 TEST(LinuxBoard, InvalidConfigurationOpensNothing) {
@@ -66,12 +100,9 @@ TEST(LinuxBoard, InvalidConfigurationOpensNothing) {
 }
 
 TEST(LinuxBoard, OpensDevicesAndReportsEachFailure) {
-  const int master = posix_openpt(O_RDWR | O_NOCTTY);
-  ASSERT_GE(master, 0);
-  ASSERT_EQ(grantpt(master), 0);
-  ASSERT_EQ(unlockpt(master), 0);
-  char pts[128] = {};
-  ASSERT_EQ(ptsname_r(master, pts, sizeof pts), 0);
+  const Pty pty = open_pty();
+  ASSERT_GE(pty.master, 0);
+  const char* pts = pty.pts;
   const std::string pot = write_temp("2048\n", "/tmp/tt_pot_XXXXXX");
   std::string text = example();
   text = replace_line(text, "gnss.device", std::string("gnss.device = ") + pts);
@@ -90,15 +121,7 @@ TEST(LinuxBoard, OpensDevicesAndReportsEachFailure) {
   EXPECT_FALSE(r.ok());
   // The devices that opened work through their HAL interfaces.
   EXPECT_EQ(g_board.adc().read(tt::board::LinuxBoard::kPotChannel).counts, 2048U);
-  const char nmea[] = "$GPGGA,1*00\r\n";
-  ASSERT_EQ(write(master, nmea, sizeof nmea - 1U), static_cast<ssize_t>(sizeof nmea - 1U));
-  std::uint8_t buf[32];
-  std::size_t got = 0U;
-  for (int i = 0; i < 2000 && got < sizeof nmea - 1U; ++i) {
-    got += g_board.gnss_uart().read(buf + got, sizeof buf - got);
-    usleep(1000);
-  }
-  EXPECT_EQ(got, sizeof nmea - 1U);
+  EXPECT_EQ(echo_through(pty, g_board.gnss_uart(), "$GPGGA,1*00\r\n"), 13U);
   EXPECT_EQ(g_board.can().send(tt::drivers::hal::CanFrame{}), tt::drivers::hal::CanTxResult::Error);
   const auto t = g_board.tick().wait_next();
   EXPECT_TRUE(t.ok);
@@ -111,7 +134,7 @@ TEST(LinuxBoard, OpensDevicesAndReportsEachFailure) {
   EXPECT_NE(s.find("hitch: not fitted"), std::string::npos) << s;
   unlink(cfg.c_str());
   unlink(pot.c_str());
-  close(master);
+  close(pty.master);
 }
 
 TEST(LinuxBoard, HitchChannelOpenedOnlyWhenFitted) {
@@ -142,4 +165,70 @@ TEST(LinuxBoard, HitchChannelOpenedOnlyWhenFitted) {
   unlink(missing.c_str());
   unlink(unfitted.c_str());
   unlink(raw.c_str());
+}
+
+TEST(LinuxBoard, SecondReceiverAndPedalChannelOpenedWhenConfigured) {
+  const Pty pty = open_pty();
+  ASSERT_GE(pty.master, 0);
+  const char* pts = pty.pts;
+  const std::string pedal = write_temp("409\n", "/tmp/tt_pedal_XXXXXX");
+  const std::string pot = write_temp("2048\n", "/tmp/tt_pot_XXXXXX");
+  const auto config = [&](const std::string& gnss2, const std::string& pedal_path) {
+    std::string t = example();
+    t = replace_line(t, "adc.pot_path", "adc.pot_path = " + pot);
+    t = replace_line(t, "adc.drawbar_path", "adc.drawbar_path = " + pot);
+    t = replace_line(t, "rt.priority", "rt.priority = 0");
+    t = replace_line(t, "rt.lock_memory", "rt.lock_memory = false");
+    if (!gnss2.empty()) {
+      t = replace_line(t, "# gnss2.device", "gnss2.device = " + gnss2);
+      t = replace_line(t, "# gnss2.baud", "gnss2.baud = 115200");
+    }
+    if (!pedal_path.empty()) {
+      t = replace_line(t, "# adc.pedal_path", "adc.pedal_path = " + pedal_path);
+      t = replace_line(t, "# pedal.zero_counts", "pedal.zero_counts = 410");
+      t = replace_line(t, "# pedal.full_counts", "pedal.full_counts = 3686");
+    }
+    return write_temp(t, "/tmp/tt_board_XXXXXX");
+  };
+  // Configured and present: both open and work through their HAL interfaces.
+  const std::string ok = config(pts, pedal);
+  const tt::board::LinuxBoard::InitReport r = g_board.init(ok.c_str());
+  ASSERT_TRUE(r.config.ok());
+  EXPECT_TRUE(r.gnss2_fitted);
+  EXPECT_TRUE(r.uart2.ok) << r.uart2.step;
+  EXPECT_TRUE(r.pedal_fitted);
+  EXPECT_EQ(r.adc_pedal_errno, 0);
+  EXPECT_EQ(g_board.adc().read(tt::board::LinuxBoard::kPedalChannel).counts, 409U);
+  EXPECT_EQ(echo_through(pty, g_board.gnss2_uart(), "$GPGGA,2*00\r\n"), 13U);
+  std::string s = report_of(r, ok);
+  EXPECT_NE(s.find("gnss2 (trailer) uart: open"), std::string::npos) << s;
+  EXPECT_NE(s.find("pedal: ok"), std::string::npos) << s;
+  // Configured but missing: each is a reported failure and the board does not start.
+  const std::string bad = config("/nonexistent/ttyS2", "/nonexistent/in_voltage3_raw");
+  const tt::board::LinuxBoard::InitReport m = g_board.init(bad.c_str());
+  ASSERT_TRUE(m.config.ok());
+  EXPECT_FALSE(m.uart2.ok);
+  EXPECT_STREQ(m.uart2.step, "open");
+  EXPECT_EQ(m.adc_pedal_errno, ENOENT);
+  EXPECT_FALSE(m.ok());
+  s = report_of(m, bad);
+  EXPECT_NE(s.find("gnss2 (trailer) uart: FAILED (open: No such file"), std::string::npos) << s;
+  EXPECT_NE(s.find("pedal: No such file"), std::string::npos) << s;
+  // Not configured (today's file): nothing to open, no failure, reported as not fitted.
+  const std::string none = config("", "");
+  const tt::board::LinuxBoard::InitReport u = g_board.init(none.c_str());
+  ASSERT_TRUE(u.config.ok());
+  EXPECT_FALSE(u.gnss2_fitted);
+  EXPECT_TRUE(u.uart2.ok);
+  EXPECT_FALSE(u.pedal_fitted);
+  EXPECT_EQ(u.adc_pedal_errno, 0);
+  std::uint8_t buf[8];
+  EXPECT_EQ(g_board.gnss2_uart().read(buf, sizeof buf), 0U);  // closed: reads nothing
+  s = report_of(u, none);
+  EXPECT_NE(s.find("gnss2 (trailer) uart: not fitted"), std::string::npos) << s;
+  EXPECT_NE(s.find("pedal: not fitted"), std::string::npos) << s;
+  for (const std::string* p : {&ok, &bad, &none, &pedal, &pot}) {
+    unlink(p->c_str());
+  }
+  close(pty.master);
 }

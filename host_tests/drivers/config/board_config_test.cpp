@@ -243,3 +243,80 @@ TEST(BoardConfig, HitchFieldsAreCheckedUnderTheirOwnNames) {
   const c::ConfigResult s1 = parse(t + "hitch.stuck_samples = 1\n", cfg);
   EXPECT_TRUE(has_error(s1, c::ConfigErrorKind::OutOfRange, "hitch.stuck_samples")) << dump(s1);
 }
+
+namespace {
+
+/// The example with the second receiver and the pedal channel (outside the calibration record:
+/// the shipped CRC still holds).
+std::string with_gnss2_and_pedal() {
+  std::string t = with(example(), "# gnss2.device", "gnss2.device = /dev/ttyS2");
+  t = with(t, "# gnss2.baud", "gnss2.baud = 230400");
+  t = with(t, "# adc.pedal_path", "adc.pedal_path = /sys/bus/iio/devices/iio:device0/in_voltage3_raw");
+  t = with(t, "# pedal.zero_counts", "pedal.zero_counts = 410");
+  t = with(t, "# pedal.full_counts", "pedal.full_counts = 3686");
+  t = with(t, "# pedal.open_below", "pedal.open_below = 205");
+  return with(t, "# pedal.short_above", "pedal.short_above = 3890");
+}
+
+}  // namespace
+
+TEST(BoardConfig, SecondReceiverAndPedalAreOptional) {
+  static c::BoardConfig cfg;
+  ASSERT_TRUE(parse(example(), cfg).ok());
+  EXPECT_STREQ(cfg.gnss2_device, "");  // not fitted: today's one receiver
+  EXPECT_FALSE(cfg.pedal.fitted);
+  EXPECT_STREQ(cfg.adc_pedal_path, "");
+  const c::ConfigResult r = parse(with_gnss2_and_pedal(), cfg);
+  ASSERT_TRUE(r.ok()) << dump(r);
+  EXPECT_STREQ(cfg.gnss2_device, "/dev/ttyS2");
+  EXPECT_EQ(cfg.gnss2_baud, 230400U);
+  EXPECT_STREQ(cfg.adc_pedal_path, "/sys/bus/iio/devices/iio:device0/in_voltage3_raw");
+  EXPECT_TRUE(cfg.pedal.fitted);
+  EXPECT_EQ(cfg.pedal.zero_counts, 410U);
+  EXPECT_EQ(cfg.pedal.full_counts, 3686U);
+  EXPECT_EQ(cfg.pedal.open_below, 205U);
+  EXPECT_EQ(cfg.pedal.short_above, 3890U);
+  // The rails are optional (default 0 / 65535: only a read error makes the pedal invalid).
+  std::string t = with(with_gnss2_and_pedal(), "pedal.open_below", "");
+  t = with(t, "pedal.short_above", "");
+  ASSERT_TRUE(parse(t, cfg).ok()) << dump(parse(t, cfg));
+  EXPECT_EQ(cfg.pedal.open_below, 0U);
+  EXPECT_EQ(cfg.pedal.short_above, 65535U);
+  // A falling signal (full below zero) is allowed.
+  t = with(with(with_gnss2_and_pedal(), "pedal.zero_counts", "pedal.zero_counts = 3686"), "pedal.full_counts",
+           "pedal.full_counts = 410");
+  ASSERT_TRUE(parse(t, cfg).ok()) << dump(parse(t, cfg));
+  EXPECT_EQ(cfg.pedal.full_counts, 410U);
+}
+
+TEST(BoardConfig, SecondReceiverAndPedalKeysAreChecked) {
+  static c::BoardConfig cfg;
+  const std::string base = with_gnss2_and_pedal();
+  struct Case {
+    const char* key;
+    const char* line;
+    c::ConfigErrorKind kind;
+    const char* err_key;
+  };
+  const Case cases[] = {
+      {"gnss2.baud", "", c::ConfigErrorKind::MissingKey, "gnss2.baud"},      // device without baud
+      {"gnss2.device", "", c::ConfigErrorKind::MissingKey, "gnss2.device"},  // baud without device
+      {"gnss2.baud", "gnss2.baud = 12345", c::ConfigErrorKind::OutOfRange, "gnss2.baud"},
+      {"gnss2.baud", "gnss2.baud = fast", c::ConfigErrorKind::BadNumber, "gnss2.baud"},
+      {"gnss2.device", "gnss2.device = /dev/ttyS1", c::ConfigErrorKind::Invalid, "gnss2.device"},  // = gnss.device
+      {"pedal.zero_counts", "", c::ConfigErrorKind::MissingKey, "pedal.zero_counts"},
+      {"pedal.full_counts", "", c::ConfigErrorKind::MissingKey, "pedal.full_counts"},
+      {"pedal.full_counts", "pedal.full_counts = 70000", c::ConfigErrorKind::OutOfRange, "pedal.full_counts"},
+      {"pedal.zero_counts", "pedal.zero_counts = -1", c::ConfigErrorKind::OutOfRange, "pedal.zero_counts"},
+      {"pedal.open_below", "pedal.open_below = 0.5", c::ConfigErrorKind::BadNumber, "pedal.open_below"},
+      {"pedal.full_counts", "pedal.full_counts = 410", c::ConfigErrorKind::Invalid, "pedal.full_counts"},  // no span
+      {"pedal.open_below", "pedal.open_below = 500", c::ConfigErrorKind::Invalid, "pedal.open_below"},  // > zero
+      {"pedal.short_above", "pedal.short_above = 3000", c::ConfigErrorKind::Invalid, "pedal.short_above"},
+      {"adc.pedal_path", "", c::ConfigErrorKind::Invalid, "pedal.zero_counts"},  // scaling without a channel
+  };
+  for (const Case& k : cases) {
+    const c::ConfigResult r = parse(with(base, k.key, k.line), cfg);
+    EXPECT_FALSE(r.ok()) << k.key << " / " << k.line;
+    EXPECT_TRUE(has_error(r, k.kind, k.err_key)) << k.key << " / " << k.line << "\n" << dump(r);
+  }
+}

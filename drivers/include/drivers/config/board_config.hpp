@@ -24,15 +24,33 @@ struct Origin {
   double height_m = 0.0;  ///< ellipsoidal height
 };
 
+/// The pedal-position channel (docs/plcmap.md): counts map linearly to the pedal position,
+/// `zero_counts` -> 0 (released), `full_counts` -> 1 (fully pressed; may be below zero_counts
+/// for a falling signal); a reading below `open_below` or above `short_above` is a wiring fault
+/// (open circuit / short to the supply): pedal invalid. Not part of the CRC-protected
+/// calibration record (docs/plcmap.md says why).
+struct PedalScaling {
+  bool fitted = false;              ///< adc.pedal_path given
+  std::uint16_t zero_counts = 0U;
+  std::uint16_t full_counts = 0U;
+  std::uint16_t open_below = 0U;    ///< counts < open_below: open circuit
+  std::uint16_t short_above = 65535U;  ///< counts > short_above: short circuit
+};
+
 struct BoardConfig {
   sensors::CalibrationRecord calibration{};
   can::CanNodeConfig can{};
   char can_interface[kIfNameMax] = "can0";
   char gnss_device[kPathMax] = "/dev/ttyS1";
   std::uint32_t gnss_baud = 115200U;
+  /// Second receiver (trailer antenna): gnss2.device / gnss2.baud; empty device = not fitted.
+  char gnss2_device[kPathMax] = "";
+  std::uint32_t gnss2_baud = 115200U;
   char adc_pot_path[kPathMax] = "/sys/bus/iio/devices/iio:device0/in_voltage0_raw";
   char adc_drawbar_path[kPathMax] = "/sys/bus/iio/devices/iio:device0/in_voltage1_raw";
   char adc_hitch_path[kPathMax] = "/sys/bus/iio/devices/iio:device0/in_voltage2_raw";  ///< opened only if fitted
+  char adc_pedal_path[kPathMax] = "";  ///< adc.pedal_path; empty = no pedal sensor
+  PedalScaling pedal{};
   Origin origin{};
   char path_file[kPathMax] = "/etc/tt-steering/path.csv";
   std::uint32_t tick_period_us = 10000U;  ///< the 100 Hz loop
