@@ -9,6 +9,7 @@
 //    deterministic; an accepted configuration passes every validator the board relies on.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -212,6 +213,7 @@ TEST(CorpusReplay, BoardConfigAcceptsOnlyValidConfigurations) {
   ASSERT_GE(corpus.size(), 20U) << "corpus missing under " << TT_FUZZ_CORPUS_DIR;
   std::size_t accepted = 0U;
   std::size_t accepted_with_hitch = 0U;
+  std::size_t accepted_with_pedal = 0U;
   std::size_t rejected = 0U;
   std::size_t crc_rejected = 0U;
   for (const Input& in : corpus) {
@@ -255,6 +257,19 @@ TEST(CorpusReplay, BoardConfigAcceptsOnlyValidConfigurations) {
       EXPECT_LE(g_out.rt_priority, 99U);
       EXPECT_GT(g_out.tick_period_us, 0U);
       EXPECT_GT(g_out.gnss_baud, 0U);
+      // Optional trailer receiver and pedal channel (docs/plcmap.md).
+      EXPECT_TRUE(terminated(g_out.gnss2_device));
+      EXPECT_TRUE(terminated(g_out.adc_pedal_path));
+      EXPECT_GT(g_out.gnss2_baud, 0U);
+      EXPECT_EQ(g_out.pedal.fitted, g_out.adc_pedal_path[0] != '\0');
+      if (g_out.pedal.fitted) {
+        ++accepted_with_pedal;
+        const auto lo = std::min(g_out.pedal.zero_counts, g_out.pedal.full_counts);
+        const auto hi = std::max(g_out.pedal.zero_counts, g_out.pedal.full_counts);
+        EXPECT_LT(lo, hi);
+        EXPECT_LE(g_out.pedal.open_below, lo);
+        EXPECT_GE(g_out.pedal.short_above, hi);
+      }
     } else {
       ++rejected;
       EXPECT_GT(r.error_count, 0U);
@@ -266,6 +281,7 @@ TEST(CorpusReplay, BoardConfigAcceptsOnlyValidConfigurations) {
   // matches (the record grew the hitch block): a stale CRC alone is refused.
   EXPECT_GT(accepted, 0U);
   EXPECT_GT(accepted_with_hitch, 0U);
+  EXPECT_GT(accepted_with_pedal, 0U);  // the seed with the second receiver and the pedal channel
   EXPECT_GT(rejected, 0U);
   EXPECT_GT(crc_rejected, 0U);
 }
