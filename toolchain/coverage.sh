@@ -4,14 +4,15 @@
 # Throw branches and branches the compiler marks unreachable are excluded (the control path
 # has no exceptions; the remaining throw edges come from inlined library code).
 # Writes build/host-coverage/coverage/{summary.txt,summary.json,branches.txt,<folder>.txt} and fails if branch
-# coverage of the three folders together is below TT_COVERAGE_BRANCH_MIN. The default gate is
-# the issue's goal, 90 % (measured above it since the field-level decoder, CAN, App and solver
-# fault tests; the remainder with reasons: docs/cov.md). 81.8 % when the stage was added.
+# coverage of the three folders together is below TT_COVERAGE_BRANCH_MIN. The issue's goal is
+# 90 %; measured 96.0 % since the field-level decoder, CAN, App and solver fault tests, so the
+# default gate is 93 %, a ratchet that keeps that margin (the remainder with reasons: docs/cov.md).
+# 81.8 % when the stage was added.
 # Usage: toolchain/coverage.sh [build dir]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build/host-coverage}
-min=${TT_COVERAGE_BRANCH_MIN:-90}
+min=${TT_COVERAGE_BRANCH_MIN:-93}
 out="$build/coverage"
 mkdir -p "$out"
 common=(-r . "$build" -j "${TT_JOBS:-2}" --exclude-throw-branches --exclude-unreachable-branches

@@ -7,7 +7,7 @@
 #   fuzz           libFuzzer targets (clang, ASan + UBSan), a short fixed-time run each
 #   host-coverage  the host suite at -O0 --coverage, then toolchain/coverage.sh: line and branch
 #                  coverage of firmware/, solver/, drivers/; fails below TT_COVERAGE_BRANCH_MIN
-#                  (default 90 %, the goal; docs/cov.md)
+#                  (default 93 %; the goal is 90 %; docs/cov.md)
 # Usage: toolchain/test.sh [preset...]   (default: all of them)
 # Ends with one summary line "tests: N passed, M failed".
 set -uo pipefail
