@@ -43,7 +43,7 @@ LinuxBoard::InitReport LinuxBoard::init(const char* config_path) noexcept {
   r.adc_drawbar_errno = adc_.attach(kDrawbarChannel, &cfg_.adc_drawbar_path[0]);
   r.hitch_fitted = cfg_.calibration.hitch_fitted == 1U;
   r.adc_hitch_errno = r.hitch_fitted ? adc_.attach(kHitchChannel, &cfg_.adc_hitch_path[0]) : 0;
-  r.pedal_fitted = cfg_.pedal.fitted;
+  r.pedal_fitted = cfg_.calibration.pedal_fitted == 1U;
   r.adc_pedal_errno = r.pedal_fitted ? adc_.attach(kPedalChannel, &cfg_.adc_pedal_path[0]) : 0;
   r.rt = linux_rt::enter_realtime(cfg_.rt_priority, cfg_.lock_memory);
   tick_.start(cfg_.tick_period_us);

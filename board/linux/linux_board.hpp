@@ -21,7 +21,7 @@ class LinuxBoard {
   static constexpr std::uint8_t kPotChannel = 0U;
   static constexpr std::uint8_t kDrawbarChannel = 1U;
   static constexpr std::uint8_t kHitchChannel = 2U;  ///< attached only when calibration.hitch_fitted
-  static constexpr std::uint8_t kPedalChannel = 3U;  ///< attached only when adc.pedal_path is given
+  static constexpr std::uint8_t kPedalChannel = 3U;  ///< attached only when calibration.pedal_fitted (adc.pedal_path)
 
   struct InitReport {
     linux_config::LoadResult config{};

@@ -16,11 +16,12 @@ template <std::size_t N>
 bool terminated(const char (&s)[N]) {
   return std::memchr(s, '\0', N) != nullptr;
 }
-/// An accepted pedal scaling has a span and its fault rails outside it (docs/plcmap.md).
-bool pedal_ok(const cfg::PedalScaling& p) {
+/// An accepted pedal calibration (record v3) has a span and its fault rails outside it, fitted
+/// or not (docs/plcmap.md, docs/pedalcal.md).
+bool pedal_ok(const tt::drivers::sensors::PedalCalibration& p) {
   const std::uint16_t lo = p.zero_counts < p.full_counts ? p.zero_counts : p.full_counts;
   const std::uint16_t hi = p.zero_counts < p.full_counts ? p.full_counts : p.zero_counts;
-  return !p.fitted || (lo < hi && p.open_below <= lo && p.short_above >= hi);
+  return lo < hi && p.open_below <= lo && p.short_above >= hi;
 }
 cfg::BoardConfig g_out;
 }  // namespace
@@ -40,7 +41,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         !terminated(g_out.can_interface) || !terminated(g_out.gnss_device) || !terminated(g_out.path_file) ||
         !terminated(g_out.adc_pot_path) || !terminated(g_out.adc_drawbar_path) || !terminated(g_out.adc_hitch_path) ||
         !terminated(g_out.gnss2_device) || !terminated(g_out.adc_pedal_path) ||
-        g_out.pedal.fitted != (g_out.adc_pedal_path[0] != '\0') || !pedal_ok(g_out.pedal) ||
+        (g_out.calibration.pedal_fitted == 1U) != (g_out.adc_pedal_path[0] != '\0') ||
+        g_out.calibration.pedal_fitted > 1U || !pedal_ok(g_out.calibration.pedal) ||
         g_out.calibration.hitch_fitted > 1U || g_out.origin.lat_deg > 90.0 ||
         g_out.origin.lat_deg < -90.0) {
       std::abort();

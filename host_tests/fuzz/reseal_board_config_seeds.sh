@@ -4,8 +4,9 @@
 # copied with the CRC that `tt_io_monitor --check-config` expects; the copy is added to the
 # corpus under the SHA-1 of its content (libFuzzer's naming) once the tool accepts it. The
 # original stays: it now exercises the stale-CRC rejection. Also adds the shipped
-# steering.conf and a variant of it with the hitch sensor fitted (the commented hitch keys
-# enabled).
+# steering.conf and variants of it with the hitch sensor fitted (the commented hitch keys
+# enabled) and with the pedal channel configured (the commented adc.pedal_path and pedal.*
+# keys enabled; record v3, docs/pedalcal.md), each resealed like any other file.
 #
 #   host_tests/fuzz/reseal_board_config_seeds.sh build/host-debug/board/linux/tt_io_monitor
 #
@@ -22,6 +23,9 @@ trap 'rm -rf "$work"' EXIT
 sed -e 's/^hitch\.fitted = 0$/hitch.fitted = 1/' \
     -e 's/^# \(hitch\.zero_counts .*\)$/\1/' \
     -e 's/^# \(hitch\.gain_deg_per_count .*\)$/\1/' "$dist" >"$work/hitch_fitted.conf"
+# The shipped file with the pedal channel (path, zero, full and both rails as the comments give them).
+sed -e 's/^# \(adc\.pedal_path .*\)$/\1/' \
+    -e 's/^# \(pedal\.[a-z_]* *= .*\)$/\1/' "$dist" >"$work/pedal_fitted.conf"
 
 add() {  # add FILE: copy into the corpus under its SHA-1 unless already there
   local sum
@@ -32,7 +36,7 @@ add() {  # add FILE: copy into the corpus under its SHA-1 unless already there
   fi
 }
 
-for f in "$dist" "$work/hitch_fitted.conf" "$corpus"/*; do
+for f in "$dist" "$work/hitch_fitted.conf" "$work/pedal_fitted.conf" "$corpus"/*; do
   out=$("$monitor" --check-config "$f" 2>"$work/err") && { add "$f" "$f"; continue; }
   # Only a CRC mismatch, and exactly one problem: reseal.
   grep -q ': 1 problem(s)$' "$work/err" || continue

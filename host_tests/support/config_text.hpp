@@ -48,4 +48,17 @@ inline std::string with_hitch_fitted(const std::string& shipped) {
   return replace_line(t, "# hitch.gain_deg_per_count", "hitch.gain_deg_per_count = 0.06103515625");
 }
 
+/// The shipped configuration text with the pedal-position channel configured: the commented
+/// `adc.pedal_path` and `pedal.*` keys of steering.conf enabled (zero 410, full 3686, rails
+/// 205 / 3890: 0.5 / 4.5 / 0.25 / 4.75 V at a 5 V, 12-bit ADC), path `pedal_path`. The pedal
+/// calibration is in the CRC-protected record (v3): not yet resealed.
+inline std::string with_pedal_fitted(const std::string& shipped,
+                                     const std::string& pedal_path = "/sys/bus/iio/devices/iio:device0/in_voltage3_raw") {
+  std::string t = replace_line(shipped, "# adc.pedal_path", "adc.pedal_path = " + pedal_path);
+  t = replace_line(t, "# pedal.zero_counts", "pedal.zero_counts = 410");
+  t = replace_line(t, "# pedal.full_counts", "pedal.full_counts = 3686");
+  t = replace_line(t, "# pedal.open_below", "pedal.open_below = 205");
+  return replace_line(t, "# pedal.short_above", "pedal.short_above = 3890");
+}
+
 }  // namespace tt::test

@@ -51,7 +51,7 @@ bool same_epoch(const drivers::gnss::GnssSample& a, const drivers::gnss::GnssSam
   return d <= std::uint64_t{kMaxPairSkewMs} * 1000U;
 }
 
-PedalSample pedal_position(const drivers::hal::AdcReading& r, const drivers::config::PedalScaling& s,
+PedalSample pedal_position(const drivers::hal::AdcReading& r, const drivers::sensors::PedalCalibration& s,
                            PedalCounters& c) noexcept {
   PedalSample p{};
   ++c.samples;
@@ -69,7 +69,7 @@ PedalSample pedal_position(const drivers::hal::AdcReading& r, const drivers::con
     return p;
   }
   // (counts - zero) / (full - zero) in Q16.16; |numerator| < 2^16 * 2^16 fits int64, the span is
-  // non-zero (validated by the configuration parser), the result saturates.
+  // non-zero (validated with the calibration record), the result saturates.
   const std::int64_t num = (static_cast<std::int64_t>(r.counts) - s.zero_counts) * 65536LL;
   const std::int64_t den = static_cast<std::int64_t>(s.full_counts) - s.zero_counts;
   if (den == 0) {
@@ -132,8 +132,8 @@ void PlcIo::cycle(std::uint64_t now_us, drivers::hal::CanBus& bus, drivers::hal:
   in.speed.t_us = speed_held ? now_us : fix.sample_time_us;
   in.speed.speed_valid = speed_held;
   in.speed.v_mps = speed_held ? fix.fix.speed_mps : 0.0F;
-  if (bc_.pedal.fitted) {
-    const PedalSample ped = pedal_position(adc.read(kPedalChannel), bc_.pedal, pedal_c_);
+  if (bc_.calibration.pedal_fitted == 1U) {
+    const PedalSample ped = pedal_position(adc.read(kPedalChannel), bc_.calibration.pedal, pedal_c_);
     in.speed.pedal_valid = ped.valid;
     in.speed.pedal_pos = ped.position.to_float();
   } else {

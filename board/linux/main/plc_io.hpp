@@ -43,7 +43,7 @@ struct PedalCounters {
   std::uint32_t short_circuit = 0U;  ///< counts > short_above
   std::uint32_t read_errors = 0U;
 };
-[[nodiscard]] PedalSample pedal_position(const drivers::hal::AdcReading& r, const drivers::config::PedalScaling& s,
+[[nodiscard]] PedalSample pedal_position(const drivers::hal::AdcReading& r, const drivers::sensors::PedalCalibration& s,
                                          PedalCounters& c) noexcept;
 /// True when the two receivers' fixes belong to one epoch (kMaxPairSkewMs, see above).
 [[nodiscard]] bool same_epoch(const drivers::gnss::GnssSample& a, const drivers::gnss::GnssSample& b) noexcept;

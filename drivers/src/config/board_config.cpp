@@ -394,18 +394,9 @@ class Parser {
         error_z(ConfigErrorKind::Invalid, kKeys[index(k)].name, nullptr, "pedal scaling without adc.pedal_path");
       }
     }
+    cfg_.calibration.pedal_fitted = pedal ? 1U : 0U;  // under the CRC: set before any verdict
     if (res_.error_count != 0U) {
       return;
-    }
-    cfg_.pedal.fitted = pedal;
-    const PedalScaling& ps = cfg_.pedal;
-    const std::uint16_t lo = ps.zero_counts < ps.full_counts ? ps.zero_counts : ps.full_counts;
-    const std::uint16_t hi = ps.zero_counts < ps.full_counts ? ps.full_counts : ps.zero_counts;
-    if (pedal && lo == hi) {
-      error_z(ConfigErrorKind::Invalid, "pedal.full_counts", nullptr, "equal to pedal.zero_counts (no span)");
-    } else if (pedal && (ps.open_below > lo || ps.short_above < hi)) {
-      error_z(ConfigErrorKind::Invalid, ps.open_below > lo ? "pedal.open_below" : "pedal.short_above", nullptr,
-              "fault rail inside the pedal's zero..full span");
     }
     if (cfg_.gnss2_device[0] != '\0' && equals(Slice{&cfg_.gnss2_device[0], len_z(cfg_.gnss2_device)}, &cfg_.gnss_device[0])) {
       error_z(ConfigErrorKind::Invalid, "gnss2.device", nullptr, "same device as gnss.device");
@@ -434,6 +425,10 @@ class Parser {
     const sensors::CalCheck h = sensors::check_ranges(cfg_.calibration.hitch, sensors::InductiveSensor::Hitch);
     if (!h.ok()) {
       error_z(ConfigErrorKind::Invalid, h.field, nullptr, "calibration value out of range");
+    }
+    const sensors::CalCheck pd = sensors::check_ranges(cfg_.calibration.pedal);  // span, rails outside it
+    if (!pd.ok()) {
+      error_z(ConfigErrorKind::Invalid, pd.field, nullptr, "calibration value out of range");
     }
     if (sensors::compute_crc(cfg_.calibration) != file_crc_) {
       error_z(ConfigErrorKind::CrcMismatch, "calibration.crc32", nullptr,
@@ -615,10 +610,10 @@ class Parser {
       case Key::AdcBarPath: set_str(cfg_.adc_drawbar_path, v, no, key); break;
       case Key::AdcHitchPath: set_str(cfg_.adc_hitch_path, v, no, key); break;
       case Key::AdcPedalPath: set_str(cfg_.adc_pedal_path, v, no, key); break;
-      case Key::PedZero: set_int(cfg_.pedal.zero_counts, v, 0, 65535, no, key); break;
-      case Key::PedFull: set_int(cfg_.pedal.full_counts, v, 0, 65535, no, key); break;
-      case Key::PedOpenBelow: set_int(cfg_.pedal.open_below, v, 0, 65535, no, key); break;
-      case Key::PedShortAbove: set_int(cfg_.pedal.short_above, v, 0, 65535, no, key); break;
+      case Key::PedZero: set_int(cfg_.calibration.pedal.zero_counts, v, 0, 65535, no, key); break;
+      case Key::PedFull: set_int(cfg_.calibration.pedal.full_counts, v, 0, 65535, no, key); break;
+      case Key::PedOpenBelow: set_int(cfg_.calibration.pedal.open_below, v, 0, 65535, no, key); break;
+      case Key::PedShortAbove: set_int(cfg_.calibration.pedal.short_above, v, 0, 65535, no, key); break;
       case Key::OriginLat: set_f64(cfg_.origin.lat_deg, v, -90.0, 90.0, no, key); break;
       case Key::OriginLon: set_f64(cfg_.origin.lon_deg, v, -180.0, 180.0, no, key); break;
       case Key::OriginHeight: set_f64(cfg_.origin.height_m, v, -1000.0, 10000.0, no, key); break;

@@ -88,6 +88,11 @@ void serialize(const CalibrationRecord& rec, std::uint8_t (&out)[kCalibrationByt
   write_inductive(w, rec.drawbar);
   w.u8(rec.hitch_fitted);
   write_inductive(w, rec.hitch);
+  w.u8(rec.pedal_fitted);
+  w.u16(rec.pedal.zero_counts);
+  w.u16(rec.pedal.full_counts);
+  w.u16(rec.pedal.open_below);
+  w.u16(rec.pedal.short_above);
 }
 
 std::uint32_t compute_crc(const CalibrationRecord& rec) noexcept {
@@ -182,6 +187,22 @@ CalCheck check_ranges(const InductiveCalibration& c, InductiveSensor which) noex
   return kOk;
 }
 
+CalCheck check_ranges(const PedalCalibration& p) noexcept {
+  const bool rising = p.zero_counts < p.full_counts;
+  const std::uint16_t lo = rising ? p.zero_counts : p.full_counts;
+  const std::uint16_t hi = rising ? p.full_counts : p.zero_counts;
+  if (lo == hi) {
+    return bad("pedal.full_counts");  // equal to zero_counts: no span
+  }
+  if (p.open_below > lo) {
+    return bad("pedal.open_below");  // open-circuit rail inside zero..full
+  }
+  if (p.short_above < hi) {
+    return bad("pedal.short_above");  // short-circuit rail inside zero..full
+  }
+  return kOk;
+}
+
 CalCheck validate(const CalibrationRecord& rec) noexcept {
   if (rec.magic != CalibrationRecord::kMagic) {
     return CalCheck{CalStatus::BadMagic, nullptr};
@@ -203,7 +224,14 @@ CalCheck validate(const CalibrationRecord& rec) noexcept {
   if (rec.hitch_fitted > 1U) {
     return bad("hitch.fitted");
   }
-  return check_ranges(rec.hitch, InductiveSensor::Hitch);
+  const CalCheck h = check_ranges(rec.hitch, InductiveSensor::Hitch);
+  if (!h.ok()) {
+    return h;
+  }
+  if (rec.pedal_fitted > 1U) {
+    return bad("pedal.fitted");
+  }
+  return check_ranges(rec.pedal);
 }
 
 const char* to_string(CalStatus s) noexcept {

@@ -183,10 +183,8 @@ TEST(LinuxBoard, SecondReceiverAndPedalChannelOpenedWhenConfigured) {
       t = replace_line(t, "# gnss2.device", "gnss2.device = " + gnss2);
       t = replace_line(t, "# gnss2.baud", "gnss2.baud = 115200");
     }
-    if (!pedal_path.empty()) {
-      t = replace_line(t, "# adc.pedal_path", "adc.pedal_path = " + pedal_path);
-      t = replace_line(t, "# pedal.zero_counts", "pedal.zero_counts = 410");
-      t = replace_line(t, "# pedal.full_counts", "pedal.full_counts = 3686");
+    if (!pedal_path.empty()) {  // the pedal calibration is in the CRC-protected record: reseal
+      t = tt::test::resealed(tt::test::with_pedal_fitted(t, pedal_path));
     }
     return write_temp(t, "/tmp/tt_board_XXXXXX");
   };

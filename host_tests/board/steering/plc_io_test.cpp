@@ -182,21 +182,21 @@ namespace sim = tt::board::sim;
 
 /// The shipped configuration with the second receiver and the pedal channel configured (the
 /// commented keys of steering.conf enabled; outside the calibration record: no reseal).
+/// Both receivers and the pedal channel (its calibration in the CRC-protected record, v3:
+/// resealed as commissioning would).
 std::string two_receivers_and_pedal(const std::string& shipped) {
   std::string t = tt::test::replace_line(shipped, "# gnss2.device", "gnss2.device = /dev/ttyS2");
   t = tt::test::replace_line(t, "# gnss2.baud", "gnss2.baud = 115200");
-  t = tt::test::replace_line(t, "# adc.pedal_path", "adc.pedal_path = /sys/bus/iio/devices/iio:device0/in_voltage3_raw");
-  t = tt::test::replace_line(t, "# pedal.zero_counts", "pedal.zero_counts = 410");
-  t = tt::test::replace_line(t, "# pedal.full_counts", "pedal.full_counts = 3686");
-  t = tt::test::replace_line(t, "# pedal.open_below", "pedal.open_below = 205");
-  return tt::test::replace_line(t, "# pedal.short_above", "pedal.short_above = 3890");
+  return tt::test::resealed(tt::test::with_pedal_fitted(t));
 }
 
 void full_config(c::BoardConfig& bc) {
   const std::string t = two_receivers_and_pedal(tt::test::read_text(TT_EXAMPLE_CONFIG));
   const c::ConfigResult r = c::parse_board_config(t.data(), t.size(), bc);
   ASSERT_TRUE(r.ok()) << (r.error_count > 0U ? r.errors[0].key : "dropped");
-  ASSERT_TRUE(bc.pedal.fitted);
+  ASSERT_EQ(bc.calibration.pedal_fitted, 1U);
+  ASSERT_EQ(bc.calibration.pedal.open_below, 205U);
+  ASSERT_EQ(bc.calibration.pedal.short_above, 3890U);
   ASSERT_STREQ(bc.gnss2_device, "/dev/ttyS2");
 }
 

@@ -50,7 +50,8 @@ TEST(BoardConfig, ExampleFileIsValid) {
   EXPECT_EQ(cfg.calibration.pot.gain_deg_per_count, Q16_16::from_raw(1600));  // 0.0244140625 exactly
   EXPECT_EQ(cfg.calibration.drawbar.stuck_samples, 50U);
   EXPECT_EQ(cfg.calibration.hitch_fitted, 0U);  // shipped without a hitch sensor
-  EXPECT_EQ(cfg.calibration.version, 2U);
+  EXPECT_EQ(cfg.calibration.version, 3U);
+  EXPECT_EQ(cfg.calibration.pedal_fitted, 0U);  // shipped without a pedal channel
   EXPECT_STREQ(cfg.adc_hitch_path, "/sys/bus/iio/devices/iio:device0/in_voltage2_raw");
   EXPECT_TRUE(tt::drivers::sensors::validate(cfg.calibration).ok());
   EXPECT_STREQ(cfg.can_interface, "can0");
@@ -246,16 +247,12 @@ TEST(BoardConfig, HitchFieldsAreCheckedUnderTheirOwnNames) {
 
 namespace {
 
-/// The example with the second receiver and the pedal channel (outside the calibration record:
-/// the shipped CRC still holds).
+/// The example with the second receiver and the pedal channel (the pedal calibration is in
+/// the CRC-protected record, v3: resealed as commissioning would).
 std::string with_gnss2_and_pedal() {
   std::string t = with(example(), "# gnss2.device", "gnss2.device = /dev/ttyS2");
   t = with(t, "# gnss2.baud", "gnss2.baud = 230400");
-  t = with(t, "# adc.pedal_path", "adc.pedal_path = /sys/bus/iio/devices/iio:device0/in_voltage3_raw");
-  t = with(t, "# pedal.zero_counts", "pedal.zero_counts = 410");
-  t = with(t, "# pedal.full_counts", "pedal.full_counts = 3686");
-  t = with(t, "# pedal.open_below", "pedal.open_below = 205");
-  return with(t, "# pedal.short_above", "pedal.short_above = 3890");
+  return tt::test::resealed(tt::test::with_pedal_fitted(t));
 }
 
 }  // namespace
@@ -264,29 +261,64 @@ TEST(BoardConfig, SecondReceiverAndPedalAreOptional) {
   static c::BoardConfig cfg;
   ASSERT_TRUE(parse(example(), cfg).ok());
   EXPECT_STREQ(cfg.gnss2_device, "");  // not fitted: today's one receiver
-  EXPECT_FALSE(cfg.pedal.fitted);
+  EXPECT_EQ(cfg.calibration.pedal_fitted, 0U);
   EXPECT_STREQ(cfg.adc_pedal_path, "");
   const c::ConfigResult r = parse(with_gnss2_and_pedal(), cfg);
   ASSERT_TRUE(r.ok()) << dump(r);
   EXPECT_STREQ(cfg.gnss2_device, "/dev/ttyS2");
   EXPECT_EQ(cfg.gnss2_baud, 230400U);
   EXPECT_STREQ(cfg.adc_pedal_path, "/sys/bus/iio/devices/iio:device0/in_voltage3_raw");
-  EXPECT_TRUE(cfg.pedal.fitted);
-  EXPECT_EQ(cfg.pedal.zero_counts, 410U);
-  EXPECT_EQ(cfg.pedal.full_counts, 3686U);
-  EXPECT_EQ(cfg.pedal.open_below, 205U);
-  EXPECT_EQ(cfg.pedal.short_above, 3890U);
+  EXPECT_EQ(cfg.calibration.pedal_fitted, 1U);
+  EXPECT_EQ(cfg.calibration.pedal.zero_counts, 410U);
+  EXPECT_EQ(cfg.calibration.pedal.full_counts, 3686U);
+  EXPECT_EQ(cfg.calibration.pedal.open_below, 205U);
+  EXPECT_EQ(cfg.calibration.pedal.short_above, 3890U);
+  EXPECT_TRUE(tt::drivers::sensors::validate(cfg.calibration).ok());
   // The rails are optional (default 0 / 65535: only a read error makes the pedal invalid).
   std::string t = with(with_gnss2_and_pedal(), "pedal.open_below", "");
-  t = with(t, "pedal.short_above", "");
+  t = tt::test::resealed(with(t, "pedal.short_above", ""));
   ASSERT_TRUE(parse(t, cfg).ok()) << dump(parse(t, cfg));
-  EXPECT_EQ(cfg.pedal.open_below, 0U);
-  EXPECT_EQ(cfg.pedal.short_above, 65535U);
+  EXPECT_EQ(cfg.calibration.pedal.open_below, 0U);
+  EXPECT_EQ(cfg.calibration.pedal.short_above, 65535U);
   // A falling signal (full below zero) is allowed.
   t = with(with(with_gnss2_and_pedal(), "pedal.zero_counts", "pedal.zero_counts = 3686"), "pedal.full_counts",
            "pedal.full_counts = 410");
+  t = tt::test::resealed(t);
   ASSERT_TRUE(parse(t, cfg).ok()) << dump(parse(t, cfg));
-  EXPECT_EQ(cfg.pedal.full_counts, 410U);
+  EXPECT_EQ(cfg.calibration.pedal.full_counts, 410U);
+}
+
+TEST(BoardConfig, PedalCalibrationIsUnderTheCalibrationCrc) {
+  static c::BoardConfig cfg;
+  const std::string sealed = with_gnss2_and_pedal();
+  ASSERT_TRUE(parse(sealed, cfg).ok()) << dump(parse(sealed, cfg));
+  const std::uint32_t crc_fitted = c::calibration_crc(cfg);
+  ASSERT_TRUE(parse(example(), cfg).ok());
+  EXPECT_NE(c::calibration_crc(cfg), crc_fitted);  // fitted flag and pedal block are in the record
+  // A plausible edit of any pedal value (in range, rails outside the span) without resealing
+  // is a CRC mismatch and nothing else.
+  const char* const edits[][2] = {
+      {"pedal.zero_counts", "pedal.zero_counts = 420"},
+      {"pedal.full_counts", "pedal.full_counts = 3600"},
+      {"pedal.open_below", "pedal.open_below = 200"},
+      {"pedal.short_above", "pedal.short_above = 3900"},
+  };
+  for (const auto& e : edits) {
+    const c::ConfigResult r = parse(with(sealed, e[0], e[1]), cfg);
+    EXPECT_EQ(r.error_count, 1U) << e[1] << "\n" << dump(r);
+    EXPECT_TRUE(has_error(r, c::ConfigErrorKind::CrcMismatch, "calibration.crc32")) << e[1] << "\n" << dump(r);
+    const std::string resealed = tt::test::resealed(with(sealed, e[0], e[1]));
+    EXPECT_TRUE(parse(resealed, cfg).ok()) << e[1] << "\n" << dump(parse(resealed, cfg));
+  }
+  // The pedal channel dropped from a sealed file (not fitted, defaults): the CRC no longer holds.
+  std::string t = with(sealed, "adc.pedal_path", "");
+  for (const char* k : {"pedal.zero_counts", "pedal.full_counts", "pedal.open_below", "pedal.short_above"}) {
+    t = with(t, k, "");
+  }
+  const c::ConfigResult r = parse(t, cfg);
+  EXPECT_EQ(r.error_count, 1U) << dump(r);
+  EXPECT_TRUE(has_error(r, c::ConfigErrorKind::CrcMismatch, "calibration.crc32")) << dump(r);
+  EXPECT_EQ(cfg.calibration.pedal_fitted, 0U);
 }
 
 TEST(BoardConfig, SecondReceiverAndPedalKeysAreChecked) {

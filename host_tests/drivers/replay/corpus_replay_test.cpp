@@ -261,27 +261,29 @@ TEST(CorpusReplay, BoardConfigAcceptsOnlyValidConfigurations) {
       EXPECT_TRUE(terminated(g_out.gnss2_device));
       EXPECT_TRUE(terminated(g_out.adc_pedal_path));
       EXPECT_GT(g_out.gnss2_baud, 0U);
-      EXPECT_EQ(g_out.pedal.fitted, g_out.adc_pedal_path[0] != '\0');
-      if (g_out.pedal.fitted) {
-        ++accepted_with_pedal;
-        const auto lo = std::min(g_out.pedal.zero_counts, g_out.pedal.full_counts);
-        const auto hi = std::max(g_out.pedal.zero_counts, g_out.pedal.full_counts);
-        EXPECT_LT(lo, hi);
-        EXPECT_LE(g_out.pedal.open_below, lo);
-        EXPECT_GE(g_out.pedal.short_above, hi);
-      }
+      // The pedal calibration is in the record (v3): fitted iff a channel path is configured.
+      const tt::drivers::sensors::PedalCalibration& ped = g_out.calibration.pedal;
+      EXPECT_LE(g_out.calibration.pedal_fitted, 1U);
+      EXPECT_EQ(g_out.calibration.pedal_fitted == 1U, g_out.adc_pedal_path[0] != '\0');
+      const auto lo = std::min(ped.zero_counts, ped.full_counts);
+      const auto hi = std::max(ped.zero_counts, ped.full_counts);
+      EXPECT_LT(lo, hi);  // fitted or not (the defaults are valid)
+      EXPECT_LE(ped.open_below, lo);
+      EXPECT_GE(ped.short_above, hi);
+      accepted_with_pedal += g_out.calibration.pedal_fitted == 1U ? 1U : 0U;
     } else {
       ++rejected;
       EXPECT_GT(r.error_count, 0U);
       crc_rejected += r.error_count == 1U && r.errors[0].kind == cfg::ConfigErrorKind::CrcMismatch ? 1U : 0U;
     }
   }
-  // Accepted: the shipped steering.conf and the resealed v2 seeds (docs/hitchcal.md), with and
-  // without a hitch sensor. Rejected: among others the v1-era files whose CRC no longer
-  // matches (the record grew the hitch block): a stale CRC alone is refused.
+  // Accepted: the shipped steering.conf and the resealed v3 seeds (docs/hitchcal.md,
+  // docs/pedalcal.md), with and without a hitch sensor and a pedal channel. Rejected: among
+  // others the v1- and v2-era files whose CRC no longer matches (the record grew the hitch and
+  // then the pedal block): a stale CRC alone is refused.
   EXPECT_GT(accepted, 0U);
   EXPECT_GT(accepted_with_hitch, 0U);
-  EXPECT_GT(accepted_with_pedal, 0U);  // the seed with the second receiver and the pedal channel
+  EXPECT_GT(accepted_with_pedal, 0U);  // resealed seeds with the pedal channel
   EXPECT_GT(rejected, 0U);
   EXPECT_GT(crc_rejected, 0U);
 }

@@ -15,6 +15,52 @@ s::CalibrationRecord sealed() {
   s::seal(r);
   return r;
 }
+
+/// A record of an older `version`, sealed correctly over its own bytes, is BadVersion for
+/// validate() and configure_sensors() (all three sensors left uncalibrated); the same record
+/// with the current version is valid only once resealed (the version is under the CRC).
+void expect_rejected_not_upgraded(std::uint16_t version) {
+  s::CalibrationRecord r{};
+  r.version = version;
+  s::seal(r);
+  EXPECT_EQ(s::validate(r).status, s::CalStatus::BadVersion) << version;
+  EXPECT_EQ(s::validate(r).field, nullptr) << version;
+  s::SteeringPotentiometer pot;
+  s::DrawbarAngleSensor bar;
+  s::DrawbarAngleSensor hitch;
+  EXPECT_EQ(s::configure_sensors(r, pot, bar, hitch).status, s::CalStatus::BadVersion) << version;
+  EXPECT_FALSE(pot.calibrated());
+  EXPECT_FALSE(bar.calibrated());
+  EXPECT_FALSE(hitch.calibrated());
+  r.version = s::CalibrationRecord::kVersion;
+  EXPECT_EQ(s::validate(r).status, s::CalStatus::BadCrc) << version;
+  s::seal(r);
+  EXPECT_TRUE(s::validate(r).ok()) << version;
+}
+
+using Edit = void (*)(s::CalibrationRecord&);
+
+/// Each edit of the sealed `base` (each itself in range) changes the CRC, is BadCrc until
+/// resealed and valid after; all the edited CRCs differ from each other.
+template <std::size_t N>
+void expect_each_edit_reseals_to_its_own_crc(const s::CalibrationRecord& base, Edit const (&edits)[N],
+                                             const char* block) {
+  std::uint32_t seen[N]{};
+  for (std::size_t i = 0U; i < N; ++i) {
+    s::CalibrationRecord r = base;
+    edits[i](r);
+    seen[i] = s::compute_crc(r);
+    EXPECT_NE(seen[i], base.crc32) << block << " edit " << i;
+    EXPECT_EQ(s::validate(r).status, s::CalStatus::BadCrc) << block << " edit " << i;  // not resealed
+    s::seal(r);
+    EXPECT_TRUE(s::validate(r).ok()) << block << " edit " << i;  // each edit is itself in range
+  }
+  for (std::size_t a = 0U; a < N; ++a) {
+    for (std::size_t b = a + 1U; b < N; ++b) {
+      EXPECT_NE(seen[a], seen[b]) << block << " " << a << " vs " << b;
+    }
+  }
+}
 }  // namespace
 
 TEST(Calibration, DefaultSealedRecordIsValid) {
@@ -26,11 +72,15 @@ TEST(Calibration, DefaultSealedRecordIsValid) {
 TEST(Calibration, CrcCoversEveryFieldIncludingTheLast) {
   s::CalibrationRecord r = sealed();
   const std::uint32_t crc0 = r.crc32;
-  r.hitch.recovery_samples = 4U;  // last serialised byte (v2)
+  r.pedal.short_above = 65534U;  // last serialised bytes (v3)
   EXPECT_NE(s::compute_crc(r), crc0);
+  r.pedal.full_counts = 3686U;  // keeps short_above outside the span
   EXPECT_EQ(s::validate(r).status, s::CalStatus::BadCrc);
   s::seal(r);
   EXPECT_TRUE(s::validate(r).ok());
+  const std::uint32_t crc1 = r.crc32;
+  r.pedal.short_above = 65533U;  // only the last byte changes
+  EXPECT_NE(s::compute_crc(r), crc1);
   r = sealed();
   r.magic = 0U;
   EXPECT_NE(s::compute_crc(r), crc0);  // first bytes too
@@ -44,22 +94,35 @@ TEST(Calibration, CanonicalBytesAreLittleEndian) {
   EXPECT_EQ(b[1], 0x54U);
   EXPECT_EQ(b[2], 0x43U);  // 'C'
   EXPECT_EQ(b[3], 0x31U);  // '1'
-  EXPECT_EQ(b[4], 2U);     // version
+  EXPECT_EQ(b[4], 3U);     // version
   EXPECT_EQ(b[5], 0U);
   EXPECT_EQ(b[6], 0xFFU);  // pot.adc_full_scale = 4095
   EXPECT_EQ(b[7], 0x0FU);
-  // v2 layout: ... drawbar block, hitch_fitted, hitch block (its recovery_samples last).
+  // v3 layout: ... drawbar block, hitch_fitted, hitch block, pedal_fitted, pedal block.
   constexpr std::size_t kFitted = 4U + 2U + s::kPotCalibrationBytes + s::kInductiveCalibrationBytes;
-  EXPECT_EQ(s::kCalibrationBytes, 163U);
+  constexpr std::size_t kPedalFitted = kFitted + 1U + s::kInductiveCalibrationBytes;
+  EXPECT_EQ(s::kCalibrationBytes, 172U);
+  EXPECT_EQ(kPedalFitted, 163U);
   r.hitch_fitted = 1U;
   r.hitch.recovery_samples = 7U;
   r.hitch.adc_full_scale = 0x0102U;
+  r.pedal_fitted = 1U;
+  r.pedal.zero_counts = 0x0304U;
+  r.pedal.full_counts = 0x0506U;
+  r.pedal.open_below = 0x0708U;
+  r.pedal.short_above = 0x090AU;
   s::serialize(r, b);
   EXPECT_EQ(b[kFitted - 1U], r.drawbar.recovery_samples);
   EXPECT_EQ(b[kFitted], 1U);
   EXPECT_EQ(b[kFitted + 1U], 0x02U);  // hitch.adc_full_scale, little-endian
   EXPECT_EQ(b[kFitted + 2U], 0x01U);
-  EXPECT_EQ(b[s::kCalibrationBytes - 1U], 7U);
+  EXPECT_EQ(b[kPedalFitted - 1U], 7U);  // hitch.recovery_samples ends the hitch block
+  EXPECT_EQ(b[kPedalFitted], 1U);
+  const std::uint8_t pedal_bytes[8] = {0x04U, 0x03U, 0x06U, 0x05U, 0x08U, 0x07U, 0x0AU, 0x09U};
+  for (std::size_t i = 0U; i < 8U; ++i) {
+    EXPECT_EQ(b[kPedalFitted + 1U + i], pedal_bytes[i]) << i;  // zero, full, open, short: u16 little-endian
+  }
+  EXPECT_EQ(kPedalFitted + 1U + 8U, s::kCalibrationBytes);
 }
 
 TEST(Calibration, CorruptStorageIsRejected) {
@@ -67,7 +130,7 @@ TEST(Calibration, CorruptStorageIsRejected) {
   r.pot.offset_counts += 1;  // a flipped bit in storage
   EXPECT_EQ(s::validate(r).status, s::CalStatus::BadCrc);
   r = sealed();
-  r.version = 3U;
+  r.version = 4U;
   EXPECT_EQ(s::validate(r).status, s::CalStatus::BadVersion);
   r = sealed();
   r.magic = 0xDEADBEEFU;
@@ -130,6 +193,27 @@ TEST(Calibration, RangeChecksNameTheField) {
       {[](s::CalibrationRecord& r) { r.hitch_fitted = 0xFFU; }, "hitch.fitted"},
       // Fitted or not, the hitch block is range-checked.
       {[](s::CalibrationRecord& r) { r.hitch_fitted = 1U; r.hitch.zero_counts = 3800; }, "hitch.zero_counts"},
+      // The pedal block (v3): fitted flag 0/1, a span, both rails outside zero..full.
+      {[](s::CalibrationRecord& r) { r.pedal_fitted = 2U; }, "pedal.fitted"},
+      {[](s::CalibrationRecord& r) { r.pedal_fitted = 0xFFU; }, "pedal.fitted"},
+      {[](s::CalibrationRecord& r) { r.pedal.full_counts = r.pedal.zero_counts; }, "pedal.full_counts"},
+      {[](s::CalibrationRecord& r) { r.pedal.zero_counts = r.pedal.full_counts; }, "pedal.full_counts"},  // no span
+      {[](s::CalibrationRecord& r) { r.pedal.open_below = 1U; }, "pedal.open_below"},  // > zero_counts 0
+      {[](s::CalibrationRecord& r) { r.pedal.short_above = 65534U; }, "pedal.short_above"},  // < full 65535
+      {[](s::CalibrationRecord& r) {
+         r.pedal_fitted = 1U;
+         r.pedal = {410U, 3686U, 205U, 3890U};
+         r.pedal.zero_counts = 200U;  // below the open rail
+       },
+       "pedal.open_below"},
+      {[](s::CalibrationRecord& r) {
+         r.pedal_fitted = 1U;
+         r.pedal = {3686U, 410U, 205U, 3890U};  // falling signal
+         r.pedal.zero_counts = 3900U;           // above the short rail
+       },
+       "pedal.short_above"},
+      // Fitted or not, the pedal block is range-checked.
+      {[](s::CalibrationRecord& r) { r.pedal = {410U, 3686U, 500U, 3890U}; }, "pedal.open_below"},
   };
   for (const Case& c : cases) {
     s::CalibrationRecord r{};
@@ -158,7 +242,7 @@ TEST(Calibration, EveryStatusHasItsOwnText) {
 
 TEST(Calibration, CrcChangesWhenAnyHitchFieldChanges) {
   const s::CalibrationRecord base = sealed();
-  void (*const edits[])(s::CalibrationRecord&) = {
+  const Edit edits[] = {
       [](s::CalibrationRecord& r) { r.hitch_fitted = 1U; },
       [](s::CalibrationRecord& r) { r.hitch.adc_full_scale = 4094U; },
       [](s::CalibrationRecord& r) { r.hitch.min_valid_counts += 1U; },
@@ -170,44 +254,44 @@ TEST(Calibration, CrcChangesWhenAnyHitchFieldChanges) {
       [](s::CalibrationRecord& r) { r.hitch.stuck_samples = 51U; },
       [](s::CalibrationRecord& r) { r.hitch.recovery_samples = 4U; },
   };
-  std::uint32_t seen[sizeof edits / sizeof edits[0]]{};
-  std::size_t i = 0U;
-  for (auto* edit : edits) {
-    s::CalibrationRecord r = base;
-    edit(r);
-    const std::uint32_t crc = s::compute_crc(r);
-    EXPECT_NE(crc, base.crc32) << "hitch edit " << i;
-    EXPECT_EQ(s::validate(r).status, s::CalStatus::BadCrc) << "hitch edit " << i;  // not resealed
-    s::seal(r);
-    EXPECT_TRUE(s::validate(r).ok()) << "hitch edit " << i;  // each edit is itself in range
-    seen[i] = crc;
-    ++i;
-  }
-  for (std::size_t a = 0U; a < i; ++a) {
-    for (std::size_t b = a + 1U; b < i; ++b) {
-      EXPECT_NE(seen[a], seen[b]) << a << " vs " << b;
-    }
+  expect_each_edit_reseals_to_its_own_crc(base, edits, "hitch");
+}
+
+TEST(Calibration, CrcChangesWhenAnyPedalFieldChanges) {
+  s::CalibrationRecord base{};
+  base.pedal = {410U, 3686U, 205U, 3890U};  // the shipped example's values (docs/plcmap.md)
+  s::seal(base);
+  ASSERT_TRUE(s::validate(base).ok());
+  const Edit edits[] = {
+      [](s::CalibrationRecord& r) { r.pedal_fitted = 1U; },
+      [](s::CalibrationRecord& r) { r.pedal.zero_counts = 411U; },
+      [](s::CalibrationRecord& r) { r.pedal.full_counts = 3685U; },
+      [](s::CalibrationRecord& r) { r.pedal.open_below = 204U; },
+      [](s::CalibrationRecord& r) { r.pedal.short_above = 3891U; },
+  };
+  expect_each_edit_reseals_to_its_own_crc(base, edits, "pedal");
+}
+
+TEST(Calibration, VersionTwoRecordIsRejectedNotUpgraded) {
+  // A v2 record (no pedal block), even one sealed correctly, is refused: an old record never
+  // silently becomes "pedal not fitted".
+  expect_rejected_not_upgraded(2U);
+}
+
+TEST(Calibration, PedalChecksAcceptEveryValidShape) {
+  // Rising and falling signals, rails at and outside the span ends: all valid.
+  const s::PedalCalibration ok[] = {
+      {}, {410U, 3686U, 205U, 3890U}, {3686U, 410U, 205U, 3890U}, {410U, 3686U, 410U, 3686U}, {0U, 1U, 0U, 1U}};
+  for (const s::PedalCalibration& p : ok) {
+    const s::CalCheck c = s::check_ranges(p);
+    EXPECT_TRUE(c.ok()) << p.zero_counts << " " << p.full_counts << " " << (c.field != nullptr ? c.field : "");
   }
 }
 
 TEST(Calibration, VersionOneRecordIsRejectedNotUpgraded) {
   // A v1 record, even one sealed correctly over its own bytes, is refused: v2 added the hitch
   // block, and an old record never silently becomes "hitch not fitted".
-  s::CalibrationRecord r{};
-  r.version = 1U;
-  s::seal(r);
-  EXPECT_EQ(s::validate(r).status, s::CalStatus::BadVersion);
-  EXPECT_EQ(s::validate(r).field, nullptr);
-  s::SteeringPotentiometer pot;
-  s::DrawbarAngleSensor bar;
-  s::DrawbarAngleSensor hitch;
-  EXPECT_EQ(s::configure_sensors(r, pot, bar, hitch).status, s::CalStatus::BadVersion);
-  EXPECT_FALSE(pot.calibrated());
-  EXPECT_FALSE(bar.calibrated());
-  EXPECT_FALSE(hitch.calibrated());
-  r.version = s::CalibrationRecord::kVersion;
-  s::seal(r);
-  EXPECT_TRUE(s::validate(r).ok());
+  expect_rejected_not_upgraded(1U);
 }
 
 TEST(Calibration, HitchNamesDoNotLeakIntoDrawbarChecks) {

@@ -2,6 +2,7 @@
 // parser and the ISO 11783-7 guidance link run on the target (linking proves no heap use:
 // the image link fails on any allocation symbol).
 #include <cstdint>
+#include <cstring>
 
 #include "drivers/can/can_node.hpp"
 #include "drivers/can/j1939.hpp"
@@ -104,10 +105,25 @@ extern "C" int tt_image_main() {
   }
   // 100 counts * 0.03 deg (gain rounded to Q16.16: 1966/65536) = 196600 raw
   failures += check(b.valid && b.angle_deg.raw == 100 * 1966, "hitch valid, bit-exact");
-  rec.version = 1U;
+  // Record v3: the pedal calibration, under the CRC and range-checked.
+  rec.pedal_fitted = 1U;
+  rec.pedal = s::PedalCalibration{410U, 3686U, 205U, 3890U};
+  failures += check(s::validate(rec).status == s::CalStatus::BadCrc, "pedal calibration is under the CRC");
   s::seal(rec);
-  failures += check(s::configure_sensors(rec, pot, bar, hitch).status == s::CalStatus::BadVersion && !hitch.calibrated(),
-                    "v1 record rejected");
+  failures += check(s::validate(rec).ok(), "pedal fitted, record valid");
+  rec.pedal.open_below = 500U;  // open rail inside zero..full
+  s::seal(rec);
+  const s::CalCheck pc = s::validate(rec);
+  failures += check(pc.status == s::CalStatus::BadField && pc.field != nullptr &&
+                        std::strcmp(pc.field, "pedal.open_below") == 0,
+                    "pedal.open_below rejected");
+  rec.pedal.open_below = 205U;
+  for (const std::uint16_t old_version : {std::uint16_t{1U}, std::uint16_t{2U}}) {
+    rec.version = old_version;
+    s::seal(rec);
+    failures += check(s::configure_sensors(rec, pot, bar, hitch).status == s::CalStatus::BadVersion && !hitch.calibrated(),
+                      old_version == 1U ? "v1 record rejected" : "v2 record rejected");
+  }
   rec.version = s::CalibrationRecord::kVersion;
   rec.pot.offset_counts = 2000;
   failures += check(s::configure_sensors(rec, pot, bar).status == s::CalStatus::BadCrc, "calibration CRC-bad rejected");

@@ -24,19 +24,6 @@ struct Origin {
   double height_m = 0.0;  ///< ellipsoidal height
 };
 
-/// The pedal-position channel (docs/plcmap.md): counts map linearly to the pedal position,
-/// `zero_counts` -> 0 (released), `full_counts` -> 1 (fully pressed; may be below zero_counts
-/// for a falling signal); a reading below `open_below` or above `short_above` is a wiring fault
-/// (open circuit / short to the supply): pedal invalid. Not part of the CRC-protected
-/// calibration record (docs/plcmap.md says why).
-struct PedalScaling {
-  bool fitted = false;              ///< adc.pedal_path given
-  std::uint16_t zero_counts = 0U;
-  std::uint16_t full_counts = 0U;
-  std::uint16_t open_below = 0U;    ///< counts < open_below: open circuit
-  std::uint16_t short_above = 65535U;  ///< counts > short_above: short circuit
-};
-
 struct BoardConfig {
   sensors::CalibrationRecord calibration{};
   can::CanNodeConfig can{};
@@ -49,8 +36,9 @@ struct BoardConfig {
   char adc_pot_path[kPathMax] = "/sys/bus/iio/devices/iio:device0/in_voltage0_raw";
   char adc_drawbar_path[kPathMax] = "/sys/bus/iio/devices/iio:device0/in_voltage1_raw";
   char adc_hitch_path[kPathMax] = "/sys/bus/iio/devices/iio:device0/in_voltage2_raw";  ///< opened only if fitted
-  char adc_pedal_path[kPathMax] = "";  ///< adc.pedal_path; empty = no pedal sensor
-  PedalScaling pedal{};
+  /// adc.pedal_path; empty = no pedal sensor. Given: calibration.pedal_fitted = 1 and the
+  /// pedal.* keys set calibration.pedal (under the calibration CRC).
+  char adc_pedal_path[kPathMax] = "";
   Origin origin{};
   char path_file[kPathMax] = "/etc/tt-steering/path.csv";
   std::uint32_t tick_period_us = 10000U;  ///< the 100 Hz loop
