@@ -22,15 +22,19 @@ using board::sim::Bytes;
 
 GnssFix sample_fix() { return test::full_fix(FixQuality::kRtkFixed, 50.8671234567, -4.1234567891, 123.4567); }
 
-void put_u16(Bytes& b, std::size_t off, std::uint16_t v) {
-  b[off] = static_cast<std::uint8_t>(v & 0xFFU);
-  b[off + 1U] = static_cast<std::uint8_t>(v >> 8U);
-}
-void put_u32(Bytes& b, std::size_t off, std::uint32_t v) {
-  for (std::size_t i = 0U; i < 4U; ++i) {
-    b[off + i] = static_cast<std::uint8_t>((v >> (8U * i)) & 0xFFU);
+/// Write the n low bytes of v little-endian at b[off..off+n) (bounds-checked: a bad offset is a
+/// test failure, not a write past the frame).
+void put_le(Bytes& b, std::size_t off, std::uint64_t v, std::size_t n) {
+  if (off > b.size() || n > b.size() - off) {
+    ADD_FAILURE() << "patch at " << off << " of " << n << " bytes outside a " << b.size() << "-byte frame";
+    return;
+  }
+  for (std::size_t i = 0U; i < n; ++i) {
+    b.at(off + i) = static_cast<std::uint8_t>((v >> (8U * i)) & 0xFFU);
   }
 }
+void put_u16(Bytes& b, std::size_t off, std::uint16_t v) { put_le(b, off, v, 2U); }
+void put_u32(Bytes& b, std::size_t off, std::uint32_t v) { put_le(b, off, v, 4U); }
 void put_i32(Bytes& b, std::size_t off, std::int32_t v) { put_u32(b, off, static_cast<std::uint32_t>(v)); }
 void put_f32(Bytes& b, std::size_t off, float v) {
   std::uint32_t u = 0U;
@@ -40,9 +44,7 @@ void put_f32(Bytes& b, std::size_t off, float v) {
 void put_f64(Bytes& b, std::size_t off, double v) {
   std::uint64_t u = 0U;
   std::memcpy(&u, &v, sizeof u);
-  for (std::size_t i = 0U; i < 8U; ++i) {
-    b[off + i] = static_cast<std::uint8_t>((u >> (8U * i)) & 0xFFU);
-  }
+  put_le(b, off, u, 8U);
 }
 
 // ---- UBX: the payload starts 6 bytes into the frame ----
