@@ -81,7 +81,7 @@ struct CalibrationRecord {
 /// Canonical bytes of one block.
 inline constexpr std::size_t kPotCalibrationBytes = 4U * 5U + 1U + kMaxCalPoints * 8U + 4U + 1U;  // 98
 inline constexpr std::size_t kInductiveCalibrationBytes = 4U * 6U + 2U + 2U + 1U;                 // 29
-inline constexpr std::size_t kPedalCalibrationBytes = 4U * 2U;                                    // 8
+inline constexpr std::size_t kPedalCalibrationBytes = 4U * sizeof(std::uint16_t);                 // 8: four u16
 /// Size of the canonical serialisation (without the CRC field): magic, version, pot, drawbar,
 /// hitch_fitted, hitch, pedal_fitted, pedal (v3: 172 bytes; v2: 163).
 inline constexpr std::size_t kCalibrationBytes = 4U + 2U + kPotCalibrationBytes + kInductiveCalibrationBytes +
