@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "base/counter.hpp"
 #include "firmware/driver_adapters.hpp"
 
 namespace tt::board::plc {
@@ -54,18 +55,18 @@ bool same_epoch(const drivers::gnss::GnssSample& a, const drivers::gnss::GnssSam
 PedalSample pedal_position(const drivers::hal::AdcReading& r, const drivers::sensors::PedalCalibration& s,
                            PedalCounters& c) noexcept {
   PedalSample p{};
-  ++c.samples;
+  base::count_sat(c.samples);
   if (r.status != drivers::hal::AdcStatus::Ok) {
-    ++c.read_errors;
+    base::count_sat(c.read_errors);
     return p;
   }
   p.counts = r.counts;
   if (r.counts < s.open_below) {
-    ++c.open_circuit;
+    base::count_sat(c.open_circuit);
     return p;
   }
   if (r.counts > s.short_above) {
-    ++c.short_circuit;
+    base::count_sat(c.short_circuit);
     return p;
   }
   // (counts - zero) / (full - zero) in Q16.16; |numerator| < 2^16 * 2^16 fits int64, the span is
@@ -73,7 +74,7 @@ PedalSample pedal_position(const drivers::hal::AdcReading& r, const drivers::sen
   const std::int64_t num = (static_cast<std::int64_t>(r.counts) - s.zero_counts) * 65536LL;
   const std::int64_t den = static_cast<std::int64_t>(s.full_counts) - s.zero_counts;
   if (den == 0) {
-    ++c.read_errors;  // unreachable with a validated configuration
+    base::count_sat(c.read_errors);  // unreachable with a validated configuration
     return p;
   }
   p.position = fx::Q16_16::from_raw(fx::detail::saturate<std::int32_t>(fx::detail::round_div(num, den)));
@@ -110,7 +111,7 @@ void PlcIo::cycle(std::uint64_t now_us, drivers::hal::CanBus& bus, drivers::hal:
   }
   const bool paired = trailer_fitted && same_epoch(fix, trailer);
   if (fix.valid && !paired) {
-    ++unpaired_;
+    base::count_sat(unpaired_);
   }
   fw::SensorInputs& in = in_;
   in = fw::SensorInputs{};
