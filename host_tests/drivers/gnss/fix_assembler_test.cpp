@@ -20,14 +20,19 @@ Message nmea(MessageKind k, Source s, std::uint32_t utc_ms) {
   return m;
 }
 
+/// An RTK-fixed 3-D position at (lat, 4 deg, 100 m).
+void set_rtk_position(GnssFix& f, double lat) {
+  f.quality = FixQuality::kRtkFixed;
+  f.position_valid = true;
+  f.lat_deg = lat;
+  f.lon_deg = 4.0;
+  f.height_m = 100.0;
+  f.height_valid = true;
+}
+
 Message gga(std::uint32_t utc_ms, double lat = 50.0) {
   Message m = nmea(MessageKind::kGga, Source::kNmeaGga, utc_ms);
-  m.fix.quality = FixQuality::kRtkFixed;
-  m.fix.position_valid = true;
-  m.fix.lat_deg = lat;
-  m.fix.lon_deg = 4.0;
-  m.fix.height_m = 100.0;
-  m.fix.height_valid = true;
+  set_rtk_position(m.fix, lat);
   return m;
 }
 
@@ -35,15 +40,10 @@ Message binary(MessageKind k, Source s, std::uint32_t tow_ms, double lat) {
   Message m;
   m.kind = k;
   m.fix.source = s;
-  m.fix.quality = FixQuality::kRtkFixed;
   m.fix.time.gps_tow_valid = true;
   m.fix.time.gps_tow_ms = tow_ms;
   m.ubx_itow_ms = tow_ms;
-  m.fix.position_valid = true;
-  m.fix.lat_deg = lat;
-  m.fix.lon_deg = 4.0;
-  m.fix.height_m = 100.0;
-  m.fix.height_valid = true;
+  set_rtk_position(m.fix, lat);
   return m;
 }
 
